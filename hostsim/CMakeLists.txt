@@ -3,6 +3,10 @@
 #   world/     RNG streams, geometry and ray casting, tank kinematics, the world's state history
 #   sensors/   UART pacing and the byte streams of the LRF (SCIP 2.0), compass and GPS (NMEA)
 #   scenario/  scenario files: schema, loader and its errors
+#   bus/       the CAN bus: arbitration, bit timing, bus load, candump logs
+#   report/    SVG plots of a run
 add_subdirectory(world)
 add_subdirectory(sensors)
 add_subdirectory(scenario)
+add_subdirectory(bus)
+add_subdirectory(report)

@@ -1,0 +1,1 @@
+# The simulated CAN bus (DESIGN.md §8, §9).
