@@ -38,9 +38,20 @@ class RateTransition {
 
   // Writer side, during the writer slot's release at `tick`.
   void write(uint32_t tick, const T& value) {
+    begin_write(tick) = value;
+    commit(tick);
+  }
+
+  // The same in place, for values too large to build twice in RAM (a laser
+  // scan): fill the buffer begin_write() returns, then publish it with
+  // commit() at the same tick. Until commit() the readers see what they saw.
+  T& begin_write(uint32_t tick) {
+    promote(tick);
+    return buffers_[front_ ^ 1u].value;
+  }
+  void commit(uint32_t tick) {
     promote(tick);
     Sample<T>& back = buffers_[front_ ^ 1u];
-    back.value = value;
     back.seq = ++seq_;
     back.written_tick = tick;
     pending_ = true;

@@ -63,3 +63,8 @@ if(TARGET ugv_gps_lrf_node)
   ugv_firmware(gps_lrf_node SOURCES images/gps_lrf_node_main.cpp
     LIBS ugv_gps_lrf_node ugv_nmea ugv_scip ugv_can ugv_runtime STACK 1280)
 endif()
+if(TARGET ugv_master_node)
+  ugv_firmware(master_node SOURCES images/master_node_main.cpp
+    LIBS ugv_master_node ugv_mapper ugv_ptem ugv_pose_history ugv_guidance ugv_controller ugv_pwm
+         ugv_dead_reckoning ugv_geo ugv_compass_node ugv_nmea ugv_can ugv_runtime STACK 4096)
+endif()

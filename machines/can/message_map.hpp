@@ -341,7 +341,7 @@ UGV_CAN_SIGNAL(hits);
 namespace telemetry_slot {
 inline constexpr Signal kSignals[] = {
     detail::u("slot", 0, 8, 1, 0, 255, "", "slot index in the master's schedule"),
-    detail::u("max_us", 8, 16, 1, 0, 65535, "us", "longest release since the last report, saturating"),
+    detail::u("max_us", 8, 16, 1, 0, 65535, "us", "longest release since start, saturating"),
     detail::u("mean_us", 24, 16, 1, 0, 65535, "us", "mean release time since start, saturating"),
     detail::u("overruns", 40, 16, 1, 0, 65535, "", "releases over budget, wraps"),
     detail::u("slips", 56, 8, 1, 0, 255, "", "late releases, wraps"),

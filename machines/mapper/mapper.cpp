@@ -49,6 +49,7 @@ void Mapper::on_release() {
 void Mapper::map() {
   pending_ = false;
   quiet_releases_ = 0;
+  last_mapped_start_us_ = scan_.start_us;
   transform_scan(scan_, *history_, config_.transform, points_);
   uint16_t n = 0;
   if (config_.mode == ClusterMode::Breakpoint) {
@@ -76,22 +77,33 @@ void Mapper::map() {
 }
 
 void Mapper::rebuild_ptem() {
+  if (map_fixed_) return;
   ptem_.clear();
-  const double grow_m = config_.vehicle_half_width_m + config_.margin_m;
-  const double rho_max = ptem_.max_boundary_radius();
   for (uint8_t i = 0; i < tracks_.size(); ++i) {
     const Track& t = tracks_.track(i);
-    if (!t.confirmed) continue;
-    const Eigen::Vector2d mu(t.x_m, t.y_m);
-    ptem::AddStatus s = ptem_.add(mu, t.r_m + grow_m);
-    if (s == ptem::AddStatus::NoSolution) {
-      // An obstacle larger than one Gaussian can cover at this f_r: keep it in
-      // the map as large as possible rather than drop it, and count it.
-      ++stats_.ptem_clamped;
-      s = ptem_.add(mu, rho_max * (1.0 - 1e-9));
-    }
-    if (s == ptem::AddStatus::Full) ++stats_.ptem_full;
+    if (t.confirmed) add_obstacle(Eigen::Vector2d(t.x_m, t.y_m), t.r_m);
   }
+}
+
+uint8_t Mapper::fix_map(const Eigen::Vector2d* centres_nf_m, const double* radii_m, uint8_t count) {
+  map_fixed_ = true;
+  ptem_.clear();
+  uint8_t added = 0;
+  for (uint8_t i = 0; i < count; ++i) added += add_obstacle(centres_nf_m[i], radii_m[i]) ? 1 : 0;
+  return added;
+}
+
+bool Mapper::add_obstacle(const Eigen::Vector2d& mu, double radius_m) {
+  const double grow_m = config_.vehicle_half_width_m + config_.margin_m;
+  ptem::AddStatus s = ptem_.add(mu, radius_m + grow_m);
+  if (s == ptem::AddStatus::NoSolution) {
+    // An obstacle larger than one Gaussian can cover at this f_r: keep it in
+    // the map as large as possible rather than drop it, and count it.
+    ++stats_.ptem_clamped;
+    s = ptem_.add(mu, ptem_.max_boundary_radius() * (1.0 - 1e-9));
+  }
+  if (s == ptem::AddStatus::Full) ++stats_.ptem_full;
+  return s == ptem::AddStatus::Ok;
 }
 
 }  // namespace ugv::mapper

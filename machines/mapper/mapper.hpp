@@ -104,6 +104,12 @@ class Mapper final : public rt::PolledMachine<Mapper, MapperState> {
 
   void connect(rt::RateTransition<Scan>* scans_in) { scans_in_ = scans_in; }
 
+  // A map given in advance (thesis §7.5.1): the PTEM holds these obstacles,
+  // grown like mapped ones, and from now on no longer follows the tracks (which
+  // are still kept, for comparison). Returns how many were added.
+  uint8_t fix_map(const Eigen::Vector2d* centres_nf_m, const double* radii_m, uint8_t count);
+  bool map_fixed() const { return map_fixed_; }
+
   // What guidance reads.
   const ptem::Ptem& ptem() const { return ptem_; }
   // A scan was mapped within stale_releases (also while the next one waits).
@@ -114,6 +120,9 @@ class Mapper final : public rt::PolledMachine<Mapper, MapperState> {
   const MapperStats& stats() const { return stats_; }
   const ScanPoints& last_points() const { return points_; }
   const MapperConfig& config() const { return config_; }
+  // Master-clock time of step 0 of the newest mapped scan (valid once
+  // stats().scans_mapped > 0): how old the map is.
+  uint32_t last_mapped_start_us() const { return last_mapped_start_us_; }
 
   void on_release();
 
@@ -134,6 +143,7 @@ class Mapper final : public rt::PolledMachine<Mapper, MapperState> {
     pending_ = false;
   }
   void rebuild_ptem();
+  bool add_obstacle(const Eigen::Vector2d& mu_nf_m, double radius_m);
 
   const pose_history::PoseHistory* history_;
   rt::RateTransition<Scan>* scans_in_ = nullptr;
@@ -146,11 +156,13 @@ class Mapper final : public rt::PolledMachine<Mapper, MapperState> {
   MapperStats stats_{};
   uint32_t last_transfer_seq_ = 0;
   uint32_t last_scan_seq_ = 0;
+  uint32_t last_mapped_start_us_ = 0;
   uint16_t quiet_releases_ = 0;
   uint16_t waited_ = 0;
   TransformStatus coverage_ = TransformStatus::NoPose;
   bool pending_ = false;
   bool seen_any_ = false;
+  bool map_fixed_ = false;
 };
 
 inline constexpr rt::Rule<Mapper, MapperState> Mapper::kTable[8] = {

@@ -220,3 +220,25 @@ TEST(Mapper, ThesisModeMapsTheGrowingCircle) {
   EXPECT_EQ(m.stats().last_clusters.circles, 1);
   EXPECT_TRUE(t.confirmed);
 }
+
+TEST(Mapper, AFixedMapIsKeptWhileScansStillBuildTracks) {
+  Bench b;
+  MapperConfig cfg;
+  Mapper m(b.history, cfg);
+  m.connect(&b.scans);
+  const Eigen::Vector2d centres[] = {{2.74, 5.94}, {0.60, 6.15}};
+  const double radii[] = {0.127, 0.2};
+  EXPECT_EQ(m.fix_map(centres, radii, 2), 2u);
+  EXPECT_TRUE(m.map_fixed());
+  ASSERT_EQ(m.ptem().size(), 2);
+  EXPECT_NEAR(m.ptem().gaussian(1).rho_m, 0.2 + cfg.vehicle_half_width_m + cfg.margin_m, 1e-12);
+  b.poses_until(2000000);
+  for (int k = 0; k < 4; ++k) {
+    b.send_scan(1000000 + k * 100000);
+    b.release(m);
+  }
+  EXPECT_EQ(m.stats().scans_mapped, 4u);
+  EXPECT_EQ(m.tracks().confirmed_count(), 1u);  // the scene's cylinder, tracked
+  ASSERT_EQ(m.ptem().size(), 2);                // but the PTEM is still the given one
+  EXPECT_NEAR(m.ptem().gaussian(0).mu_x_m, 2.74, 1e-12);
+}

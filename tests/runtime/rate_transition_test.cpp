@@ -131,3 +131,26 @@ UGV_TEST(RateTransition, ReaderNeverSeesTheBufferBeingWritten) {
   UGV_EXPECT_EQ(channel.read(14).value.b, 2u);
   UGV_EXPECT_EQ(channel.read(14).seq, 2u);
 }
+
+UGV_TEST(RateTransition, InPlaceWriteIsInvisibleUntilCommitted) {
+  struct Big {
+    uint16_t v[64];
+  };
+  RateTransition<Big> rt{kSlowToFast[1], kSlowToFast[0]};  // slow writer: unit delay 10
+  Big& b = rt.begin_write(3);
+  for (uint16_t i = 0; i < 64; ++i) b.v[i] = static_cast<uint16_t>(i + 1);
+  UGV_EXPECT_EQ(rt.read(3).seq, 0u);
+  UGV_EXPECT_EQ(rt.read(20).seq, 0u);  // not committed: never visible
+  rt.commit(23);
+  UGV_EXPECT_EQ(rt.read(32).seq, 0u);
+  UGV_EXPECT_EQ(rt.read(33).seq, 1u);
+  UGV_EXPECT_EQ(rt.read(33).value.v[63], 64u);
+  UGV_EXPECT_EQ(rt.read(33).written_tick, 23u);
+  // Filling the next one leaves the visible one whole.
+  Big& next = rt.begin_write(33);
+  next.v[63] = 7;
+  UGV_EXPECT_EQ(rt.read(40).value.v[63], 64u);
+  rt.commit(33);
+  UGV_EXPECT_EQ(rt.read(43).value.v[63], 7u);
+  UGV_EXPECT_EQ(rt.read(43).seq, 2u);
+}

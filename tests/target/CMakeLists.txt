@@ -48,3 +48,9 @@ foreach(node IN ITEMS compass_node gps_lrf_node)
               -DFLASH_MAX=32768 -DRAM_MAX=8192 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_budget.cmake)
   endif()
 endforeach()
+# The master node: 128 KiB of flash, 32 KiB of RAM (stack included).
+if(TARGET master_node)
+  add_test(NAME target.master_node_budget
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DELF=$<TARGET_FILE:master_node> -DNAME=master_node
+            -DFLASH_MAX=131072 -DRAM_MAX=32768 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_budget.cmake)
+endif()

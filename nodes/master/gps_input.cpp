@@ -1,0 +1,93 @@
+#include "nodes/master/gps_input.hpp"
+
+#include "machines/can/message_map.hpp"
+#include "machines/can/signal_codec.hpp"
+
+namespace ugv::nodes::master {
+
+void GpsInput::on_frame(const can::CanFrame& f) {
+  switch (f.id) {
+    case can::id::gps_position:
+      have_position_ = true;
+      position_parity_ = can::unpack_raw(f, can::gps_position::fix_parity) != 0;
+      lat_deg_ = can::unpack(f, can::gps_position::latitude_deg);
+      lon_deg_ = can::unpack(f, can::gps_position::longitude_deg);
+      break;
+    case can::id::gps_time: {
+      const uint8_t seq = static_cast<uint8_t>(can::unpack_raw(f, can::gps_time::fix_seq));
+      time_has_position_ = have_position_ && position_parity_ == ((seq & 1u) != 0);
+      time_unpaired_ = have_position_ && !time_has_position_;
+      if (time_unpaired_) ++counters_.unpaired;
+      fix_lat_deg_ = lat_deg_;
+      fix_lon_deg_ = lon_deg_;
+      have_position_ = false;
+      have_time_ = true;
+      fix_seq_ = seq;
+      sample_us_ = static_cast<uint32_t>(can::unpack_raw(f, can::gps_time::sample_time_us));
+      break;
+    }
+    case can::id::gps_status: {
+      const uint8_t seq = static_cast<uint8_t>(can::unpack_raw(f, can::gps_status::fix_seq));
+      if (!have_time_ || seq != fix_seq_) {
+        ++counters_.unpaired;
+        break;
+      }
+      have_time_ = false;
+      complete(static_cast<uint8_t>(can::unpack_raw(f, can::gps_status::quality)));
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+void GpsInput::complete(uint8_t quality) {
+  if (time_unpaired_) return;  // counted when the position was dropped
+  if (quality == 0 || !time_has_position_) {
+    ++counters_.without_position;
+    return;
+  }
+  if (!clock_->clock_known()) {
+    ++counters_.no_clock;
+    return;
+  }
+  const auto q = static_cast<dead_reckoning::FixQuality>(quality);
+  if (!frame_.has_origin()) {
+    const bool origin_quality = (config_.origin_qualities & quality_bit(q)) != 0;
+    if (!config_.origin_given && !origin_quality) {
+      ++counters_.before_origin;
+      return;
+    }
+    const geo::GeoStatus s = config_.origin_given ? frame_.set_origin(config_.origin_lat_deg, config_.origin_lon_deg)
+                                                  : frame_.set_origin(fix_lat_deg_, fix_lon_deg_);
+    if (s != geo::GeoStatus::Ok) {
+      ++counters_.bad_position;
+      return;
+    }
+    origin_now_ = true;
+  }
+  Eigen::Vector2d p;
+  if (frame_.to_nf(fix_lat_deg_, fix_lon_deg_, p) != geo::GeoStatus::Ok) {
+    ++counters_.bad_position;
+    return;
+  }
+  fix_local_us_ = clock_->to_local_us(sample_us_);
+  fix_.x_m = p.x();
+  fix_.y_m = p.y();
+  fix_.quality = q;
+  pending_ = true;
+}
+
+void GpsInput::on_release() {
+  if (pending_) {
+    pending_ = false;
+    fix_.sample_tick = tick_of_local_us(current_release().tick, fix_local_us_, config_.tick_us);
+    last_ = fix_;
+    ++counters_.fixes;
+    if (out_ != nullptr) out_->write(current_release().tick, fix_);
+  }
+}
+
+}  // namespace ugv::nodes::master
+
+UGV_REGISTER_MACHINE(ugv::nodes::master::GpsInput);

@@ -1,0 +1,151 @@
+#pragma once
+// The master node (DESIGN.md §1, §4–§7): from the CAN frames of the sensor nodes
+// and the tracks' encoder counts to the four PWM duties of the H-bridges.
+//
+//   slot            period phase   machines (in order)
+//   can_rx            1 ms    0    CanRx → compass/gps_lrf NodeMonitor, GpsInput, ScanReceiver
+//   can_tx            1 ms    0    CanTx
+//   dead_reckoning   10 ms    1    encoders, DeadReckoning, GpsAiding, pose fan-out, PoseRecorder
+//   control          20 ms    3    TankController, PwmOut, control fan-out
+//   nav             100 ms    5    Mapper, Waypoints, VirtualTarget, Follower, nav fan-out
+//   heartbeat       100 ms    7    NodeBeat (master_heartbeat; master_status every 10th)
+//   telemetry      1000 ms    9    Telemetry (pose, motion, target, command, tracks, slots)
+//
+// Every value that crosses from one slot to another goes through an
+// rt::RateTransition declared with both slots (the CAN receive handlers write
+// theirs in the can_rx slot's release): compass samples, GPS fixes and laser
+// scans can_rx → dead_reckoning / nav; poses dead_reckoning → nav, control,
+// telemetry; the guidance command and the scan stamp nav → control; reports
+// nav, control → telemetry.
+//
+// Clocks. Sensor frames carry their node's clock; the NodeMonitor of each sensor
+// node relates it to ours through the heartbeats, and every sample is put on
+// the master's clock where it arrives. The master's clock is tick · kTickUs.
+//
+// Safety (machines/controller): speed zero within one control period when the
+// pose, the map's newest scan or the guidance command is stale, and on the stop
+// flag (mission finished). A silent gps_lrf node stops the scans, so the map
+// goes stale and the vehicle stops; a silent compass leaves dead reckoning on
+// the encoders (flagged), which can still drive.
+//
+// Static storage only (no heap); start() constructs everything in place, so the
+// node can be restarted (tests, simulation runs) with a fresh state.
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "machines/can/can_frame.hpp"
+#include "machines/can/can_tx.hpp"
+#include "machines/controller/tank_controller.hpp"
+#include "machines/dead_reckoning/dead_reckoning.hpp"
+#include "machines/dead_reckoning/gps_aiding.hpp"
+#include "machines/guidance/follower.hpp"
+#include "machines/guidance/virtual_target.hpp"
+#include "machines/guidance/waypoints.hpp"
+#include "machines/mapper/mapper.hpp"
+#include "machines/pwm/pwm_out.hpp"
+#include "nodes/master/gps_input.hpp"
+#include "runtime/ring.hpp"
+#include "runtime/scheduler.hpp"
+#include "runtime/text.hpp"
+
+namespace ugv::nodes::master {
+
+inline constexpr uint32_t kTickUs = 1000;
+// At 500 kbit/s at most ~4.5 frames arrive per ms; 16 per release drains that
+// with room, and the ring holds 8 ms of a saturated bus.
+inline constexpr size_t kCanRxRing = 32;
+inline constexpr uint16_t kCanRxBudget = 16;
+// Telemetry sends 4 + one per track + one per slot frames at once.
+inline constexpr uint16_t kCanQueue = 48;
+inline constexpr uint8_t kMaxPrefed = 8;
+// 1.28 s at 100 Hz: over twice the oldest a scan can be when it is mapped (100 ms
+// sweep, ~40 ms on the bus, up to 100 ms to the nav release, 3 releases waiting
+// for the pose).
+inline constexpr uint16_t kPoseHistory = 128;
+
+// An obstacle given to the PTEM in advance (thesis §7.5.1) instead of mapped.
+struct PrefedObstacle {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double radius_m = 0.0;
+};
+
+struct Config {
+  dead_reckoning::DeadReckoningParams dead_reckoning{};
+  dead_reckoning::GpsAidingParams gps_aiding{};
+  GpsInputConfig gps{};
+  mapper::MapperConfig mapper{};
+  guidance::WaypointsParams waypoints{};
+  guidance::VirtualTargetParams virtual_target{};
+  guidance::FollowerParams follower{};
+  controller::TankControllerParams controller{};
+  pwm::PwmOutParams pwm{};
+  // The mission, NF metres (thesis Table 7.1 by default).
+  Eigen::Vector2d mission[guidance::Waypoints::kCapacity] = {
+      {2.0, 2.0}, {4.0, 8.0}, {2.0, 10.0}, {0.0, 5.0}, {2.0, 2.0}};
+  uint8_t mission_count = 5;
+  double start_x_m = 0.0;
+  double start_y_m = 0.0;
+  double start_heading_rad = 0.0;
+  // Guidance steers by these instead of the mapped obstacles when use_prefed.
+  bool use_prefed = false;
+  PrefedObstacle prefed[kMaxPrefed] = {};
+  uint8_t prefed_count = 0;
+};
+
+// What the board supplies besides the CAN port.
+struct Board {
+  void* context = nullptr;
+  // The two free-running quadrature counters, read once per dead-reckoning release.
+  dead_reckoning::EncoderCounts (*read_encoders)(void* context) = nullptr;
+  // The four duties, written once per control release.
+  void (*write_pwm)(void* context, const pwm::PwmDuty& duty) = nullptr;
+};
+
+// Prepares the node to run from logical tick `first_tick`. May be called again:
+// every machine, ring and counter starts afresh.
+void start(uint32_t first_tick, can::CanPort port, const Board& board, const Config& config = Config{});
+
+// One base tick: every slot due at `tick` (`now_tick`: the board's current tick).
+void run_tick(uint32_t tick, uint32_t now_tick);
+
+// Filled by the board's CAN receive interrupt (time_us stamped on arrival,
+// master clock).
+rt::Ring<can::CanFrame, kCanRxRing>& can_rx();
+
+rt::SchedulerCore& scheduler();
+
+// Read-only views for tools, tests and the simulation's report.
+const dead_reckoning::DeadReckoning& dead_reckoning();
+const dead_reckoning::GpsAiding& gps_aiding();
+const GpsInput& gps_input();
+const mapper::Mapper& mapper();
+const guidance::ThreatField& threat_field();  // what guidance steers by
+const guidance::Waypoints& waypoints();
+const guidance::VirtualTarget& virtual_target();
+const guidance::Follower& follower();
+const controller::TankController& controller();
+const pwm::PwmOut& pwm_out();
+const can::NodeMonitor& compass_monitor();
+const can::NodeMonitor& gps_lrf_monitor();
+
+struct Counters {
+  uint32_t compass_samples = 0;
+  uint32_t compass_no_clock = 0;   // compass frames before the compass node's clock was known
+  uint32_t gps_fixes = 0;
+  uint32_t scans_received = 0;
+  uint32_t scans_dropped = 0;      // by the receiver (gaps, CRC, timeouts)
+  uint32_t scans_unusable = 0;     // complete, but not a scan the mapper can take
+  uint32_t scans_mapped = 0;
+  uint32_t can_rx_overflows = 0;
+  uint32_t can_sent = 0;
+  uint32_t can_dropped = 0;
+  uint32_t slot_overruns = 0;
+  uint32_t telemetry_reports = 0;
+};
+Counters counters();
+
+void format_status(rt::Text& out);
+
+}  // namespace ugv::nodes::master
