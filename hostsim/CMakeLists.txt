@@ -5,8 +5,10 @@
 #   scenario/  scenario files: schema, loader and its errors
 #   bus/       the CAN bus: arbitration, bit timing, bus load, candump logs
 #   report/    SVG plots of a run
+#   sim/       the closed loop of world, sensors, bus and nodes; ugv sim
 add_subdirectory(world)
 add_subdirectory(sensors)
 add_subdirectory(scenario)
 add_subdirectory(bus)
 add_subdirectory(report)
+add_subdirectory(sim)

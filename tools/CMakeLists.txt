@@ -19,3 +19,5 @@ foreach(lib IN LISTS machine_libs)
   target_sources(ugv PRIVATE $<TARGET_OBJECTS:${lib}>)
 endforeach()
 set_property(GLOBAL PROPERTY UGV_TOOL_PATH $<TARGET_FILE:ugv>)
+# Scenario files are found in the source tree by default (ugv sim).
+target_compile_definitions(ugv PRIVATE UGV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -23,6 +23,7 @@ UartRegs& uart(unsigned i) { return *reinterpret_cast<UartRegs*>(kUartBase[i]); 
 constexpr uint32_t kUartTxEn = 1u << 0, kUartRxEn = 1u << 1, kUartRxIntEn = 1u << 3;
 constexpr uint32_t kUartTxFull = 1u << 0, kUartRxFull = 1u << 1;
 constexpr uint32_t kUartRxInt = 1u << 1;
+constexpr uint32_t kUartMinBauddiv = 16;  // the CMSDK UART's smallest divider
 
 struct RxBinding {
   RxPush push = nullptr;
@@ -93,6 +94,18 @@ void uart_init(unsigned index, uint32_t baud, RxPush push, void* context) {
   u.bauddiv = kCpuHz / baud;
   u.ctrl = kUartTxEn | kUartRxEn | (push != nullptr ? kUartRxIntEn : 0u);
   if (push != nullptr) nvic_enable(kUartRxIrq[index]);
+}
+
+void uart_set_baud(unsigned index, uint32_t baud) {
+  UartRegs& u = uart(index);
+  uint32_t div = baud == 0 ? 0 : kCpuHz / baud;
+  if (div < kUartMinBauddiv) div = kUartMinBauddiv;
+  // The divider is changed with the UART disabled, between two bytes (the
+  // caller switches between commands), then the UART resumes as it was.
+  const uint32_t ctrl = u.ctrl;
+  u.ctrl = ctrl & ~(kUartTxEn | kUartRxEn);
+  u.bauddiv = div;
+  u.ctrl = ctrl;
 }
 
 void uart_write(unsigned index, const uint8_t* data, size_t size) {

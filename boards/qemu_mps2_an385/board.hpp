@@ -28,6 +28,10 @@ void uart_init(unsigned index, uint32_t baud, rt::Ring<uint8_t, N>& rx) {
             &rx);
 }
 void uart_write(unsigned index, const uint8_t* data, size_t size);
+// Changes the bit rate of an initialised UART (BAUDDIV = system clock / baud,
+// at least 16; at 750000 it is 33, 1 % fast). QEMU does not pace its UARTs by
+// BAUDDIV; the register is set as the hardware needs it.
+void uart_set_baud(unsigned index, uint32_t baud);
 
 // --- Timer 0: a periodic interrupt calling `handler` every `period_cycles` ----
 void timer0_start(uint32_t period_cycles, void (*handler)());

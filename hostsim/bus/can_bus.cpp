@@ -140,8 +140,9 @@ bool CanBus::start_next(int64_t limit_ns) {
     if (winner == nullptr || n->fifo.front().frame.id < winner->fifo.front().frame.id) winner = n.get();
   }
   const can::CanFrame& f = winner->fifo.front().frame;
-  const int64_t end_ns = arbitration_ns + duration_ns(can::bus_bits(f));
-  on_wire_ = OnWire{winner->index, arbitration_ns, end_ns};
+  const uint16_t bits = can::bus_bits(f);
+  const int64_t end_ns = arbitration_ns + duration_ns(bits);
+  on_wire_ = OnWire{winner->index, arbitration_ns, end_ns, bits};
   add_busy(arbitration_ns, end_ns);
   return true;
 }
@@ -156,7 +157,7 @@ void CanBus::finish_on_wire() {
   idle_since_ns_ = w.end_ns;
   now_ns_ = w.end_ns;
 
-  const uint16_t bits = can::bus_bits(sent.frame);
+  const uint16_t bits = w.bits;
   const int64_t latency_ns = w.end_ns - sent.loaded_ns;
   ++frames_;
   ++sender.stats.frames_sent;

@@ -158,6 +158,7 @@ class CanBus {
     int node;
     int64_t start_ns;
     int64_t end_ns;
+    uint16_t bits;  // counted once: stuffing makes it the costliest step of a frame
   };
 
   static bool port_try_send(void* context, const can::CanFrame& frame);

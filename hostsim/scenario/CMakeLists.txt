@@ -1,3 +1,7 @@
+# The scenario world's GPS maps NF with the vehicle's own geodesy (machines/geo).
+if(NOT TARGET ugv_geo)
+  return()
+endif()
 find_package(nlohmann_json 3 REQUIRED)
 ugv_component(ugv_hostsim_scenario
   SOURCES scenario.cpp scenario_world.cpp

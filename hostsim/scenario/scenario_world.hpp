@@ -22,7 +22,7 @@ class ScenarioWorld {
   ScenarioWorld& operator=(const ScenarioWorld&) = delete;
 
   world::World world;
-  sensors::LocalTangentMapping geo;
+  sensors::LocalFrameMapping geo;  // the vehicle's own NF, run backwards
   sensors::Urg04lx lrf;
   sensors::Compass compass;
   sensors::Gps gps;

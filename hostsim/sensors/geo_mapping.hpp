@@ -2,11 +2,14 @@
 // Where the simulated GPS is on the Earth: the navigation frame (origin at the
 // start, X true north, Y east) mapped to WGS84 latitude/longitude.
 //
-// The vehicle's own conversion (machines/geo: UTM by Krüger's series, then the
-// meridian convergence) is the inverse the master applies; a mapping built on
-// it can replace LocalTangentMapping behind this interface without touching
-// the GPS model.
+// LocalFrameMapping is the vehicle's own conversion (machines/geo) run
+// backwards, so that the simulated GPS and the vehicle agree exactly on what
+// NF is. LocalTangentMapping, a tangent plane, is an approximation that drifts
+// from it over kilometres (d² tan φ / 2N: about 0.4 m at 3 km); it stays as an
+// independent check of the other in tests (it shares no code with machines/geo).
 #include <Eigen/Core>
+
+#include "machines/geo/local_frame.hpp"
 
 namespace ugv::hostsim::sensors {
 
@@ -18,6 +21,26 @@ struct LatLon {
 struct GeoMapping {
   virtual ~GeoMapping() = default;
   virtual LatLon to_latlon(const Eigen::Vector2d& nf_m) const = 0;
+};
+
+// NF → WGS84 as the inverse of the vehicle's geo::LocalFrame with the same
+// origin: the NF offset rotated back by the meridian convergence γ at the origin
+// and multiplied by the point scale k there gives the UTM grid offset in the
+// origin's zone and hemisphere (kept across a zone border, as the vehicle keeps
+// it); Krüger's series (6th order) turn the grid position into latitude and
+// longitude. A position mapped here and back by LocalFrame::to_nf returns to
+// within ~1e-8 m. Heights do not enter: one NF metre is one metre on the
+// ellipsoid, in the vehicle's frame as here. Throws std::invalid_argument for an
+// origin outside UTM, std::out_of_range for a point the grid cannot hold.
+// (Built only with the geo component: hostsim/sensors/CMakeLists.txt.)
+class LocalFrameMapping final : public GeoMapping {
+ public:
+  LocalFrameMapping(double origin_lat_deg, double origin_lon_deg);
+  LatLon to_latlon(const Eigen::Vector2d& nf_m) const override;
+  const geo::LocalFrame& frame() const { return frame_; }
+
+ private:
+  geo::LocalFrame frame_;
 };
 
 // A local tangent plane at the origin on the WGS84 ellipsoid:

@@ -93,6 +93,11 @@ void Urg04lx::poll(int64_t t_ns, std::vector<uint8_t>& out) {
   uart_.deliver(t_ns, out);
 }
 
+void Urg04lx::poll(int64_t t_ns, std::vector<uint8_t>& out, std::vector<uint32_t>& bauds) {
+  advance_to(t_ns);
+  uart_.deliver(t_ns, out, &bauds);
+}
+
 void Urg04lx::advance_to(int64_t t_ns) {
   const int64_t latency_ns = latency_ns_;
   const int64_t fault_ns = fault_ns_;
@@ -319,8 +324,11 @@ void Urg04lx::execute(const std::string& line, int64_t t_ns) {
     if (!simple(rest.substr(6))) return;
     if (!all_digits(rate)) return reply("01");
     const int bps = to_int(rate);
+    // The rates of C-42-03320B §8.7; 38400 is there for other models, the
+    // URG-04LX's RS-232 does not have it ("04": not compatible with the model).
     static constexpr int kRates[] = {19200, 38400, 57600, 115200, 250000, 500000, 750000};
     if (std::find(std::begin(kRates), std::end(kRates), bps) == std::end(kRates)) return reply("02");
+    if (bps == 38400) return reply("04");
     if (static_cast<uint32_t>(bps) == uart_.baud()) return reply("03");
     reply("00");
     uart_.set_baud(static_cast<uint32_t>(bps));  // after the reply, at the old rate

@@ -18,7 +18,10 @@
 // Commands (SCIP 2.0, C-42-03320B): SCIP2.0, VV, PP, II, BM, QT, RS, SS, TM0/1/2,
 // MD/MS (start, end, cluster, interval, number of scans), GD/GS; a command may
 // carry ";" + up to 16 string characters, echoed back. Unknown commands get
-// status 0E. The sensor boots in SCIP 1.1 unless boots_in_scip2: in that mode
+// status 0E. SS takes 19200, 57600, 115200, 250000, 500000 and 750000 (the
+// URG-04LX's RS-232 rates; 38400, which other models have: "04"), replies at
+// the old rate and answers at the new one from then on; RS returns to `baud`.
+// The sensor boots in SCIP 1.1 unless boots_in_scip2: in that mode
 // it answers only the switching command "SCIP2.0" (the SCIP 1.1 command set is
 // not modelled). In SCIP 2.0 mode "SCIP2.0" is an undefined command (0E).
 //
@@ -79,6 +82,9 @@ class Urg04lx final : public SerialDevice {
 
   void receive(std::string_view bytes, int64_t t_ns) override;
   void poll(int64_t t_ns, std::vector<uint8_t>& out) override;
+  // The same, with the rate each byte went out at (SS and RS change it after
+  // their reply), for a line model whose receiver may be at another rate.
+  void poll(int64_t t_ns, std::vector<uint8_t>& out, std::vector<uint32_t>& bauds);
   uint32_t baud() const override { return uart_.baud(); }
 
   // α of a step (body frame, positive right).

@@ -27,13 +27,14 @@ void UartTx::send(std::string_view bytes, int64_t t_ns) {
     }
     const int64_t done = end_of(run_count_++);
     line_free_ns_ = done;
-    queue_.push_back({static_cast<uint8_t>(c), done});
+    queue_.push_back({static_cast<uint8_t>(c), baud_, done});
   }
 }
 
-void UartTx::deliver(int64_t t_ns, std::vector<uint8_t>& out) {
+void UartTx::deliver(int64_t t_ns, std::vector<uint8_t>& out, std::vector<uint32_t>* bauds) {
   while (!queue_.empty() && queue_.front().done_ns <= t_ns) {
     out.push_back(queue_.front().value);
+    if (bauds != nullptr) bauds->push_back(queue_.front().baud);
     queue_.pop_front();
     ++bytes_sent_;
   }

@@ -23,8 +23,10 @@ class UartTx {
   // Bytes the device has ready at t_ns; they start once everything queued
   // before them has gone. t_ns must not decrease between calls.
   void send(std::string_view bytes, int64_t t_ns);
-  // Appends every byte whose stop bit ended at or before t_ns.
-  void deliver(int64_t t_ns, std::vector<uint8_t>& out);
+  // Appends every byte whose stop bit ended at or before t_ns (and, with
+  // `bauds`, the rate each went out at: a receiver at another rate cannot
+  // read it, and the rate changes between bytes of one delivery after SS).
+  void deliver(int64_t t_ns, std::vector<uint8_t>& out, std::vector<uint32_t>* bauds = nullptr);
   // Drops what has not started by t_ns (a device that stops mid-stream); the
   // byte on the wire at t_ns still completes.
   void cut(int64_t t_ns);
@@ -43,6 +45,7 @@ class UartTx {
  private:
   struct Byte {
     uint8_t value;
+    uint32_t baud;
     int64_t done_ns;
   };
   int64_t end_of(uint64_t index_in_run) const;

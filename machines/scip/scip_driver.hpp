@@ -1,21 +1,32 @@
 #pragma once
 // ScipDriver: polled (once per release of its slot). Brings a URG-04LX up and
 // keeps its scans coming: probes the protocol with QT (which also stops a scan
-// stream left running), switches a SCIP 1.1 sensor to SCIP 2.0, turns the
-// laser on (BM), then asks for scans — MD/MS once (continuous) or GD/GS once
-// per period. It reads the sensor only through the ScipParser it is connected
-// to (replies, status errors, scans, and the parser's byte count for stalls)
-// and writes commands through a ByteSink.
+// stream left running), switches a SCIP 1.1 sensor to SCIP 2.0, moves the
+// RS-232 line to the configured bit rate (SS), turns the laser on (BM), then
+// asks for scans — MD/MS once (continuous) or GD/GS once per period. It reads
+// the sensor only through the parser it is connected to (replies, status
+// errors, scans, and the parser's byte count for stalls), writes commands
+// through a ByteSink and sets the board's UART rate through a BitrateSink.
 //
 //  (command sent on the edge in brackets)
 //                                answers_v1, probe_silent [SCIP2.0]
 //  ┌───────┐ start ┌───────┐ ────────────────────────────────▶ ┌────────┐
 //  │ Start │──────▶│ Probe │                                   │ Switch │
-//  └───────┘ [QT]  └───────┘                                   └────────┘
-//                      │ answers_v2 [BM]                           │ switched [BM]
-//                      ▼                                           │
-//                 ┌─────────┐ ◀────────────────────────────────────┘
-//   laser_retry ─▶│ LaserOn │   (a refusing status: [BM] again)
+//  └───────┘ [QT]  └───────┘ ─────────────────┐                └────────┘
+//                      │      answers_v2_ss   ▼     switched_ss   │    │
+//                      │      [SS]       ┌─────────┐ ◀────────────┘    │
+//                      │                 │ Bitrate │      [SS]         │
+//                      │                 └─────────┘                   │
+//                      │  bitrate_changed: │     │ bitrate_already     │
+//                      │  the UART follows ▼     │ ("03"),             │
+//                      │            ┌────────┐   │ bitrate_refused     │
+//                      │            │ Settle │   │ (the rate stays)    │
+//                      │            └────────┘   │ [BM]                │
+//                      │ answers_v2   │ settled  │                     │ switched
+//                      │ [BM]         │ [BM]     │                     │ [BM]
+//                      ▼              ▼          ▼                     │
+//                 ┌─────────┐ ◀────────────────────────────────────────┘
+//   laser_retry ─▶│ LaserOn │
 //     [BM]        └─────────┘
 //                      │ laser_on [MD/MS, or GD/GS]
 //                      ▼
@@ -28,9 +39,33 @@
 //                 │ GdWait │
 //                 └────────┘
 //
-//  switch_fault, laser_fault,                 ┌───────────┐ reset_done, reset_timeout [QT]
-//  request_fault, stream_fault [RS] ─────────▶│ Resetting │───────────────────────────────▶ Probe
-//                                             └───────────┘
+//  switch_fault, bitrate_fault, laser_fault,  ┌───────────┐ reset_done: the UART back to
+//  request_fault, stream_fault [RS] ─────────▶│ Resetting │   the power-on rate [QT]
+//                                             └───────────┘ reset_timeout: the UART to the
+//                                                 next rate of the hunt [QT] ──────▶ Probe
+//
+// Bit rate. SS is sent after the protocol probe when a rate other than the
+// power-on rate is configured. "00" (changed): the sensor answers at the new
+// rate from then on, so the board's UART follows and the driver waits
+// bitrate_settle_ticks before the next command (Hokuyo's own library waits a
+// revolution after SS). "03" (already at that rate) needs no change; any other
+// status (01/02 a rate the sensor does not take, 04 not for this model) leaves
+// the line where it is, slower but working. RS returns the sensor to its
+// power-on rate, so after an answered RS the UART goes back there too.
+//
+// The hunt. A node that restarts finds its UART at the power-on rate while the
+// sensor may still be at the one the node set before (or at any other, set by
+// someone else); it then answers nothing the node can read. An unanswered RS
+// means exactly that the rate is in doubt, so reset_timeout moves the UART to
+// the next rate of the order: the power-on rate (where a sensor power-cycled or
+// reset is), the configured rate (where a restarted node left it), then the
+// other URG-04LX rates; the first valid answer ends the hunt, and the next
+// hunt starts from the front again. One rate costs a probe, a blind SCIP2.0
+// and an RS, each unanswered (3 · stall_ticks, or 3 · reply_timeout_ticks if
+// the sensor keeps streaming). Each probe begins with an LF, which ends any
+// partial line the sensor holds (bytes at a wrong rate, or a command cut by a
+// restart), so that the QT is read as a line of its own; and at each change of
+// rate the parser drops its unfinished line, which came at the old rate.
 //
 // Faults, each counted by kind (DriverFaults): a stall (no byte for
 // stall_ticks while one is due), an unanswered command (reply_timeout_ticks),
@@ -68,6 +103,15 @@ ByteSink ring_sink(rt::Ring<uint8_t, N>& ring) {
                   }};
 }
 
+// Where the driver sets the bit rate of the board's UART to the sensor
+// (receiver and transmitter alike). Called during the driver's release, and
+// never while a command line is still waiting in the transmit ring: the one
+// that follows the call goes out at the new rate.
+struct BitrateSink {
+  void* context = nullptr;
+  void (*set)(void* context, uint32_t bitrate) = nullptr;
+};
+
 // Receives every complete scan (see Listener for the calling rules).
 struct ScanConsumer {
   void* context = nullptr;
@@ -83,6 +127,14 @@ struct DriverConfig {
   uint32_t stall_ticks = 300;
   uint32_t reply_timeout_ticks = 1000;
   uint8_t garbled_limit = 3;
+  // The RS-232 bit rate to run at, one of kBitrates; 0, the power-on rate or
+  // any other value: no SS (the line stays at the rate the sensor is found at).
+  // 750000 carries a full MD scan (2137 bytes, 28 ms) every revolution; 115200
+  // (185 ms a scan) every other one.
+  uint32_t bitrate = 750000;
+  // The sensor's rate after power-on and after RS, where the UART starts.
+  uint32_t power_on_bitrate = kPowerOnBitrate;
+  uint32_t bitrate_settle_ticks = 100;
 };
 
 struct DriverFaults {
@@ -95,25 +147,40 @@ struct DriverFaults {
   uint32_t reset_unanswered = 0;  // RS got no answer: start-up went on regardless
   uint32_t silent_probes = 0;     // QT got no answer: SCIP2.0 sent blind
   uint32_t write_refused = 0;     // command lines the sink did not take
+  uint32_t bitrate_refused = 0;   // SS refused: the line stayed at its rate
+  uint32_t bitrate_hunts = 0;     // reset_timeout moved the UART to another rate
 };
 
 class ScipDriver;
 
-enum class DriverState : uint8_t { Start, Probe, Switch, LaserOn, Request, Streaming, GdWait, Resetting };
+enum class DriverState : uint8_t {
+  Start,
+  Probe,
+  Switch,
+  Bitrate,
+  Settle,
+  LaserOn,
+  Request,
+  Streaming,
+  GdWait,
+  Resetting
+};
 
 class ScipDriver final : public rt::PolledMachine<ScipDriver, DriverState> {
  public:
   using State = DriverState;
   static constexpr const char* kName = "scip.driver";
-  static constexpr const char* kStateNames[] = {"Start",   "Probe",     "Switch", "LaserOn",
-                                                "Request", "Streaming", "GdWait", "Resetting"};
-  static const rt::Rule<ScipDriver, State> kTable[18];
+  static constexpr const char* kStateNames[] = {"Start",   "Probe",   "Switch",    "Bitrate", "Settle",
+                                                "LaserOn", "Request", "Streaming", "GdWait",  "Resetting"};
+  static const rt::Rule<ScipDriver, State> kTable[25];
 
   explicit ScipDriver(const DriverConfig& config = DriverConfig{}, const char* instance_name = nullptr)
-      : PolledMachine(instance_name, State::Start), config_(config) {}
+      : PolledMachine(instance_name, State::Start), config_(config), line_bitrate_(config.power_on_bitrate) {}
 
-  // Takes the parser's output (replaces its listener) and the line to the sensor.
-  void connect(ScipParser& parser, const ByteSink& sink);
+  // Takes the parser's output (replaces its listener), the line to the sensor
+  // and the control of its bit rate (none: the UART stays as the board set it,
+  // and so must the sensor).
+  void connect(ScipParserCore& parser, const ByteSink& sink, const BitrateSink& bitrate = BitrateSink{});
   void set_scan_consumer(const ScanConsumer& consumer) { consumer_ = consumer; }
 
   const DriverConfig& config() const { return config_; }
@@ -121,6 +188,9 @@ class ScipDriver final : public rt::PolledMachine<ScipDriver, DriverState> {
   uint32_t scans() const { return scans_; }
   // The sensor answered in SCIP 1.1 at least once since start-up.
   bool found_scip11() const { return found_scip11_; }
+  // The rate the board's UART was last set to (the power-on rate before the
+  // first release).
+  uint32_t line_bitrate() const { return line_bitrate_; }
 
   void on_release();
 
@@ -133,7 +203,13 @@ class ScipDriver final : public rt::PolledMachine<ScipDriver, DriverState> {
   bool always() { return true; }
   bool answered_v2() { return answered(Command::QT) && response_protocol_ == Protocol::Scip20; }
   bool answered_v1() { return answered(Command::QT) && response_protocol_ == Protocol::Scip11; }
+  bool answered_v2_set_rate() { return answered_v2() && switching(); }
   bool switched() { return answered(Command::Scip20); }
+  bool switched_set_rate() { return switched() && switching(); }
+  bool bitrate_changed() { return answered(Command::SS) && response_ok_ && response_status_.is("00"); }
+  bool bitrate_already() { return answered(Command::SS) && response_ok_ && !response_status_.is("00"); }
+  bool bitrate_refused() { return answered(Command::SS) && !response_ok_; }
+  bool settled() { return now() - settle_from_tick_ >= config_.bitrate_settle_ticks; }
   bool laser_ok() { return answered(Command::BM) && response_ok_; }
   bool laser_refused() { return answered(Command::BM) && !response_ok_; }
   bool md_accepted() { return continuous() && answered(awaited_) && response_ok_; }
@@ -150,29 +226,45 @@ class ScipDriver final : public rt::PolledMachine<ScipDriver, DriverState> {
   bool reset_silent() { return stalled() || unanswered(); }
 
   // Actions.
+  void open_line();
   void send_probe();
   void send_switch() { send(Command::Scip20); }
   void send_switch_blind();
+  void send_bitrate() { send(Command::SS); }
+  void change_bitrate();
+  void keep_bitrate();
   void send_laser() { send(Command::BM); }
   void send_request();
   void retry();
   void send_reset();
-  void after_reset() { send_probe(); }
+  void after_reset();
   void after_silent_reset();
 
   bool continuous() const {
     return config_.request.command == Command::MD || config_.request.command == Command::MS;
   }
+  // A rate to switch to is configured.
+  bool switching() const {
+    return config_.bitrate != config_.power_on_bitrate && is_bitrate(config_.bitrate);
+  }
   bool answered(Command c) const { return response_seq_ != handled_seq_ && response_cmd_ == c; }
   uint32_t now() { return current_release().tick; }
-  void send(Command c);
+  // `fresh_line`: an LF first, ending whatever partial line the sensor holds.
+  void send(Command c, bool fresh_line = false);
   void write_line(const uint8_t* bytes, size_t n);
+  void set_line_bitrate(uint32_t bitrate);
+  // The i-th rate of the hunt's order, 0 past its end.
+  uint32_t hunt_rate(uint8_t i) const;
 
   DriverConfig config_;
   DriverFaults faults_;
-  ScipParser* parser_ = nullptr;
+  ScipParserCore* parser_ = nullptr;
   ByteSink sink_;
+  BitrateSink bitrate_;
   ScanConsumer consumer_;
+  uint32_t line_bitrate_;
+  uint32_t settle_from_tick_ = 0;
+  uint8_t hunt_ = 0;  // next position in the hunt's order
 
   // Input activity: the parser's byte count seen at the last release.
   uint64_t bytes_seen_ = 0;
@@ -186,6 +278,7 @@ class ScipDriver final : public rt::PolledMachine<ScipDriver, DriverState> {
   uint32_t handled_seq_ = 0;
   Command response_cmd_ = Command::None;
   Protocol response_protocol_ = Protocol::Scip20;
+  Status response_status_;
   bool response_ok_ = false;
   uint32_t scan_seq_ = 0;
   uint32_t handled_scan_seq_ = 0;
@@ -196,13 +289,20 @@ class ScipDriver final : public rt::PolledMachine<ScipDriver, DriverState> {
   bool found_scip11_ = false;
 };
 
-inline constexpr rt::Rule<ScipDriver, DriverState> ScipDriver::kTable[18] = {
-    {State::Start, State::Probe, "start", &ScipDriver::always, &ScipDriver::send_probe},
+inline constexpr rt::Rule<ScipDriver, DriverState> ScipDriver::kTable[25] = {
+    {State::Start, State::Probe, "start", &ScipDriver::always, &ScipDriver::open_line},
+    {State::Probe, State::Bitrate, "answers_v2_ss", &ScipDriver::answered_v2_set_rate, &ScipDriver::send_bitrate},
     {State::Probe, State::LaserOn, "answers_v2", &ScipDriver::answered_v2, &ScipDriver::send_laser},
     {State::Probe, State::Switch, "answers_v1", &ScipDriver::answered_v1, &ScipDriver::send_switch},
     {State::Probe, State::Switch, "probe_silent", &ScipDriver::fault, &ScipDriver::send_switch_blind},
+    {State::Switch, State::Bitrate, "switched_ss", &ScipDriver::switched_set_rate, &ScipDriver::send_bitrate},
     {State::Switch, State::LaserOn, "switched", &ScipDriver::switched, &ScipDriver::send_laser},
     {State::Switch, State::Resetting, "switch_fault", &ScipDriver::fault, &ScipDriver::send_reset},
+    {State::Bitrate, State::Settle, "bitrate_changed", &ScipDriver::bitrate_changed, &ScipDriver::change_bitrate},
+    {State::Bitrate, State::LaserOn, "bitrate_already", &ScipDriver::bitrate_already, &ScipDriver::send_laser},
+    {State::Bitrate, State::LaserOn, "bitrate_refused", &ScipDriver::bitrate_refused, &ScipDriver::keep_bitrate},
+    {State::Bitrate, State::Resetting, "bitrate_fault", &ScipDriver::fault, &ScipDriver::send_reset},
+    {State::Settle, State::LaserOn, "settled", &ScipDriver::settled, &ScipDriver::send_laser},
     {State::LaserOn, State::Request, "laser_on", &ScipDriver::laser_ok, &ScipDriver::send_request},
     {State::LaserOn, State::Resetting, "laser_fault", &ScipDriver::fault, &ScipDriver::send_reset},
     {State::LaserOn, State::LaserOn, "laser_retry", &ScipDriver::laser_refused, &ScipDriver::retry},

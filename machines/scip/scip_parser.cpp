@@ -94,6 +94,14 @@ bool parse_echo(const uint8_t* p, uint8_t n, Echo& e) {
     e = Echo{b == 'D' ? Command::GD : Command::GS, first, last, static_cast<uint8_t>(cluster), 0, 0};
     return true;
   }
+  if (a == 'S' && b == 'S') {
+    // "SS" and the 6-digit bit rate it asked for; the rate is not kept.
+    uint16_t high = 0, low = 0;
+    if (n < 8 || !digits(p + 2, 3, high) || !digits(p + 5, 3, low) || !string_part(p + 8, n - 8)) return false;
+    e = Echo{};
+    e.command = Command::SS;
+    return true;
+  }
   if (a == 'B' && b == 'M') c = Command::BM;
   if (a == 'Q' && b == 'T') c = Command::QT;
   if (a == 'R' && b == 'S') c = Command::RS;
@@ -146,7 +154,7 @@ __attribute__((noinline)) const uint8_t* decode2(const uint8_t* q, const uint8_t
 
 }  // namespace
 
-void ScipParser::line_event(uint8_t byte) {
+void ScipParserCore::line_event(uint8_t byte) {
   if (byte == '\n') {
     end_of_line();
   } else if (dropping_) {
@@ -161,7 +169,15 @@ void ScipParser::line_event(uint8_t byte) {
   }
 }
 
-bool ScipParser::unfinished() const {
+void ScipParserCore::restart_line() {
+  line_offset_ += len_ + dropped_;
+  len_ = 0;
+  dropped_ = 0;
+  dropping_ = false;
+  cap_ = 0;
+}
+
+bool ScipParserCore::unfinished() const {
   switch (state()) {
     case State::Idle: return len_ > 0 || dropping_;
     case State::Resync: return false;  // already reported
@@ -169,11 +185,11 @@ bool ScipParser::unfinished() const {
   }
 }
 
-uint64_t ScipParser::unfinished_offset() const {
+uint64_t ScipParserCore::unfinished_offset() const {
   return state() == State::Idle ? line_offset_ : reply_offset_;
 }
 
-void ScipParser::set_capacity() {
+void ScipParserCore::set_capacity() {
   if (state() == State::Data) {
     cap_ = static_cast<uint8_t>(kMaxBlockChars + (sums_ ? 1 : 0));
   } else {
@@ -181,7 +197,7 @@ void ScipParser::set_capacity() {
   }
 }
 
-void ScipParser::overlong() {
+void ScipParserCore::overlong() {
   const uint64_t line_offset = line_offset_;
   dropping_ = true;
   dropped_ = len_ + 1u;
@@ -217,7 +233,7 @@ void ScipParser::overlong() {
   cap_ = 0;  // the rest of the line goes to line_event()
 }
 
-void ScipParser::end_of_line() {
+void ScipParserCore::end_of_line() {
   const uint64_t line_offset = line_offset_;
   line_offset_ += len_ + dropped_ + 1u;
   cap_ = 0;  // the next byte begins a line
@@ -241,7 +257,7 @@ void ScipParser::end_of_line() {
   }
 }
 
-bool ScipParser::line_is_echo(uint8_t n, bool allow_suffix, Echo& echo, uint8_t& start) const {
+bool ScipParserCore::line_is_echo(uint8_t n, bool allow_suffix, Echo& echo, uint8_t& start) const {
   start = 0;
   if (parse_echo(line_, n, echo)) return true;
   if (!allow_suffix) return false;
@@ -258,7 +274,7 @@ bool ScipParser::line_is_echo(uint8_t n, bool allow_suffix, Echo& echo, uint8_t&
   return false;
 }
 
-void ScipParser::begin_reply(const Echo& echo, uint64_t offset) {
+void ScipParserCore::begin_reply(const Echo& echo, uint64_t offset) {
   echo_ = echo;
   protocol_ = Protocol::Scip20;
   status_ = Status{};
@@ -268,7 +284,7 @@ void ScipParser::begin_reply(const Echo& echo, uint64_t offset) {
   reply_tick_ = line_tick_;
 }
 
-void ScipParser::report(ErrorKind kind, Framing framing, uint64_t offset) {
+void ScipParserCore::report(ErrorKind kind, Framing framing, uint64_t offset) {
   switch (kind) {
     case ErrorKind::Sum: ++counters_.sum_errors; break;
     case ErrorKind::Status: ++counters_.status_errors; break;
@@ -285,7 +301,7 @@ void ScipParser::report(ErrorKind kind, Framing framing, uint64_t offset) {
   listener_.error(listener_.context, e);
 }
 
-void ScipParser::emit_reply() {
+void ScipParserCore::emit_reply() {
   ++counters_.replies;
   if (listener_.reply == nullptr) return;
   Reply r;
@@ -298,13 +314,13 @@ void ScipParser::emit_reply() {
   listener_.reply(listener_.context, r);
 }
 
-void ScipParser::cut_by_echo(const Echo& echo, uint64_t offset, E edge) {
+void ScipParserCore::cut_by_echo(const Echo& echo, uint64_t offset, E edge) {
   report(ErrorKind::Framing, Framing::CutOff, offset);
   begin_reply(echo, offset);
   go(edge);
 }
 
-bool ScipParser::try_cut(uint8_t n, uint64_t offset, E edge) {
+bool ScipParserCore::try_cut(uint8_t n, uint64_t offset, E edge) {
   Echo echo;
   uint8_t start = 0;
   if (n == 0 || !line_is_echo(n, false, echo, start)) return false;
@@ -312,7 +328,7 @@ bool ScipParser::try_cut(uint8_t n, uint64_t offset, E edge) {
   return true;
 }
 
-void ScipParser::idle_line(uint8_t n, uint64_t offset) {
+void ScipParserCore::idle_line(uint8_t n, uint64_t offset) {
   if (n == 0) return;  // a stray LF between replies carries nothing
   Echo echo;
   uint8_t start = 0;
@@ -330,7 +346,7 @@ void ScipParser::idle_line(uint8_t n, uint64_t offset) {
   }
 }
 
-void ScipParser::resync_line(uint8_t n, uint64_t offset) {
+void ScipParserCore::resync_line(uint8_t n, uint64_t offset) {
   if (n == 0) {
     go(E::resync_end);
     return;
@@ -344,7 +360,7 @@ void ScipParser::resync_line(uint8_t n, uint64_t offset) {
   // Anything else is the rest of the broken reply: dropped, reported already.
 }
 
-void ScipParser::status_line(uint8_t n, uint64_t offset) {
+void ScipParserCore::status_line(uint8_t n, uint64_t offset) {
   if (n == 3) {
     if (sum_char(line_, 2) != line_[2]) {
       report(ErrorKind::Sum, Framing::None, offset);
@@ -391,7 +407,7 @@ void ScipParser::status_line(uint8_t n, uint64_t offset) {
   go(E::status_only);
 }
 
-bool ScipParser::begin_data(bool has_timestamp, uint64_t offset) {
+bool ScipParserCore::begin_data(bool has_timestamp, uint64_t offset) {
   expected_ = returns_for(echo_.first_step, echo_.last_step, echo_.cluster);
   if (expected_ == 0) {
     report(ErrorKind::Framing, Framing::Echo, offset);
@@ -412,7 +428,7 @@ bool ScipParser::begin_data(bool has_timestamp, uint64_t offset) {
   return true;
 }
 
-void ScipParser::timestamp_line(uint8_t n, uint64_t offset) {
+void ScipParserCore::timestamp_line(uint8_t n, uint64_t offset) {
   if (n == 5) {
     uint32_t value = 0;
     if (sum_char(line_, 4) != line_[4]) {
@@ -432,7 +448,7 @@ void ScipParser::timestamp_line(uint8_t n, uint64_t offset) {
   go(E::timestamp_bad);
 }
 
-void ScipParser::data_line(uint8_t n, uint64_t offset) {
+void ScipParserCore::data_line(uint8_t n, uint64_t offset) {
   if (n == 0) {
     if (scan_.count == expected_ && pending_chars_ == 0) {
       scan_.reply_tick = reply_tick_;
@@ -473,7 +489,7 @@ void ScipParser::data_line(uint8_t n, uint64_t offset) {
   // outside 0x30..0x6F; the first of three characters shifted by 2 sets one for
   // a value that does not fit 16 bits. Which of them is sorted out on failure.
   uint32_t bad = 0;
-  uint16_t* out = scan_.range_mm + scan_.count;
+  uint16_t* out = ranges_ + scan_.count;
   uint32_t value = pending_value_;
   uint32_t k = pending_chars_;
   const uint8_t* q = p;
@@ -529,13 +545,13 @@ void ScipParser::data_line(uint8_t n, uint64_t offset) {
     go(E::data_bad);
     return;
   }
-  scan_.count = static_cast<uint16_t>(out - scan_.range_mm);
+  scan_.count = static_cast<uint16_t>(out - ranges_);
   pending_value_ = value;
   pending_chars_ = static_cast<uint8_t>(k);
   if (chars < kMaxBlockChars) short_block_ = true;
 }
 
-void ScipParser::info_line(uint8_t n, uint64_t offset) {
+void ScipParserCore::info_line(uint8_t n, uint64_t offset) {
   if (n == 0) {
     emit_reply();
     go(E::info_end);
@@ -558,7 +574,7 @@ void ScipParser::info_line(uint8_t n, uint64_t offset) {
   go(E::info_bad);
 }
 
-void ScipParser::trailer_line(uint8_t n, uint64_t offset) {
+void ScipParserCore::trailer_line(uint8_t n, uint64_t offset) {
   if (n == 0) {
     if (!failed_) emit_reply();
     go(E::reply_end);
@@ -571,4 +587,4 @@ void ScipParser::trailer_line(uint8_t n, uint64_t offset) {
 
 }  // namespace ugv::scip
 
-UGV_REGISTER_MACHINE(ugv::scip::ScipParser);
+UGV_REGISTER_MACHINE(ugv::scip::ScipParserCore);

@@ -87,8 +87,10 @@ struct Scan {
   uint64_t reply_offset = 0;   // offset of the reply's first byte in the parser's input
   uint16_t count = 0;  // values in range_mm, one per cluster of steps
   // Distances in mm; a value below kMinRange_mm is the sensor's error code for
-  // that step, kept as sent (valid() is false for it).
-  uint16_t range_mm[kMaxReturns] = {};
+  // that step, kept as sent (valid() is false for it). They lie in the parser's
+  // range array, which the next scan overwrites: like the Scan itself, valid
+  // during the listener call only (a copy of a Scan does not copy them).
+  const uint16_t* range_mm = nullptr;
 
   bool valid(uint16_t i) const { return i < count && range_mm[i] >= kMinRange_mm; }
   // Values that are error codes (counted on demand: the decoder does not pay for it).
@@ -146,7 +148,7 @@ struct ParserCounters {
   uint32_t errors() const { return sum_errors + status_errors + framing_errors; }
 };
 
-class ScipParser;
+class ScipParserCore;
 
 enum class ParserState : uint8_t { Idle, Status, Trailer, Timestamp, Data, Info, Resync };
 enum class ParserEdge : uint8_t {
@@ -176,7 +178,11 @@ enum class ParserEdge : uint8_t {
   info_cut,
 };
 
-class ScipParser final : public rt::EventMachine<ScipParser, ParserState, ParserEdge, uint8_t> {
+// The parser machine. It decodes the values of a scan into a range array that
+// its owner lends it, so that a node handing each scan on at once (the gps_lrf
+// node: into the CAN scan it submits) has the ranges decoded once, in place,
+// and keeps one 1.5 KiB array instead of two. ScipParser below brings its own.
+class ScipParserCore : public rt::EventMachine<ScipParserCore, ParserState, ParserEdge, uint8_t> {
  public:
   using State = ParserState;
   using E = ParserEdge;
@@ -212,8 +218,13 @@ class ScipParser final : public rt::EventMachine<ScipParser, ParserState, Parser
   // Longest line kept: VV/PP/II lines run to about 70 characters.
   static constexpr uint8_t kLineCapacity = 128;
 
-  explicit ScipParser(const char* instance_name = nullptr)
-      : EventMachine(instance_name, State::Idle) {}
+  // `ranges` receives the values of every scan (Scan::range_mm points into it).
+  explicit ScipParserCore(uint16_t (&ranges)[kMaxReturns], const char* instance_name = nullptr)
+      : EventMachine(instance_name, State::Idle), ranges_(ranges) {
+    scan_.range_mm = ranges_;
+  }
+  ScipParserCore(const ScipParserCore&) = delete;
+  ScipParserCore& operator=(const ScipParserCore&) = delete;
 
   void connect(const Listener& listener) { listener_ = listener; }
   const Listener& listener() const { return listener_; }
@@ -235,6 +246,11 @@ class ScipParser final : public rt::EventMachine<ScipParser, ParserState, Parser
 
   const ParserCounters& counters() const { return counters_; }
   uint64_t bytes() const { return line_offset_ + len_ + dropped_; }
+  // The line's bit rate has changed: the bytes of the unfinished line came at
+  // the old rate (noise, or at best a line's head the sensor will not finish)
+  // and are dropped, uncounted; the next byte begins a line, judged in the
+  // current state as usual (a fresh echo resynchronises any reply).
+  void restart_line();
   // True if the input so far ends inside a reply or inside a line between
   // replies (what a reader at the end of a file reports as cut off), and where
   // that unfinished part began.
@@ -292,7 +308,20 @@ class ScipParser final : public rt::EventMachine<ScipParser, ParserState, Parser
   uint8_t pending_chars_ = 0;
   uint32_t pending_value_ = 0;
   uint16_t expected_ = 0;
+  uint16_t* ranges_;
   Scan scan_;
+};
+
+// The parser with a range array of its own (host tools, tests, a node that
+// does not forward scans at once).
+class ScipParser final : public ScipParserCore {
+ public:
+  // The base is given the array before it is constructed: it keeps its
+  // address only, and nothing reads it before the first scan.
+  explicit ScipParser(const char* instance_name = nullptr) : ScipParserCore(ranges_, instance_name) {}
+
+ private:
+  uint16_t ranges_[kMaxReturns];
 };
 
 }  // namespace ugv::scip

@@ -17,6 +17,7 @@ const char* command_name(Command c) {
     case Command::PP: return "PP";
     case Command::II: return "II";
     case Command::G: return "G";
+    case Command::SS: return "SS";
   }
   return "";
 }
@@ -39,6 +40,8 @@ bool status_ok(Command command, Protocol protocol, const Status& status, bool da
     case Command::MS: return status.is(data ? "99" : "00");
     // "02": the laser was already on, which is what was asked for.
     case Command::BM: return status.is("00") || status.is("02");
+    // "03": the line already runs at that rate, which is what was asked for.
+    case Command::SS: return status.is("00") || status.is("03");
     default: return status.is("00");
   }
 }
@@ -92,6 +95,16 @@ size_t format_command(Command command, uint8_t* out, size_t cap) {
   for (size_t i = 0; i < n; ++i) out[i] = static_cast<uint8_t>(name[i]);
   out[n] = '\n';
   return n + 1;
+}
+
+size_t format_bitrate(uint32_t bitrate, uint8_t* out, size_t cap) {
+  constexpr size_t n = 9;  // "SS" + 6 digits + LF
+  if (!is_bitrate(bitrate) || cap < n) return 0;
+  out[0] = 'S';
+  out[1] = 'S';
+  put_decimal(bitrate, 6, out + 2);
+  out[n - 1] = '\n';
+  return n;
 }
 
 }  // namespace ugv::scip

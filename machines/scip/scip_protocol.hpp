@@ -97,6 +97,7 @@ enum class Command : uint8_t {
   PP,      // parameter lines
   II,      // status lines
   G,       // SCIP 1.1 latest scan, 2-character ranges, no sums
+  SS,      // "SSbbbbbb": bit rate of the RS-232 line (6 digits, bit/s)
 };
 const char* command_name(Command c);
 // 3 for MD/GD, 2 for MS/GS/G, 0 for commands without ranges.
@@ -120,8 +121,23 @@ struct Status {
 };
 
 // Whether `status` reports success for a reply to `command`; `data` is true for
-// the replies that carry a scan (MD/MS data replies are "99", all others "00").
+// the replies that carry a scan (MD/MS data replies are "99", all others "00";
+// BM also "02", laser already on; SS also "03", already at that rate).
 bool status_ok(Command command, Protocol protocol, const Status& status, bool data);
+
+// --- Bit rates (SS) ----------------------------------------------------------
+// The RS-232 bit rates of the URG-04LX (C-42-03320B §8.7 lists 38400 as well,
+// for other models; the URG-04LX's own specification does not have it).
+inline constexpr uint32_t kBitrates[] = {19200, 57600, 115200, 250000, 500000, 750000};
+inline constexpr uint8_t kBitrateCount = sizeof kBitrates / sizeof kBitrates[0];
+// The rate after power-on and after RS (the sensor's shipping default).
+inline constexpr uint32_t kPowerOnBitrate = 115200;
+constexpr bool is_bitrate(uint32_t bitrate) {
+  for (uint32_t r : kBitrates) {
+    if (r == bitrate) return true;
+  }
+  return false;
+}
 
 // Host-to-sensor command lines, LF-terminated (no string characters). Return
 // the length written, 0 if the arguments are out of range or `cap` is too small.
@@ -137,5 +153,7 @@ inline constexpr size_t kMaxCommandLine = 16;  // "MD0044072501000\n"
 size_t format_request(const ScanRequest& request, uint8_t* out, size_t cap);
 // BM, QT, RS, Scip20, VV, PP, II.
 size_t format_command(Command command, uint8_t* out, size_t cap);
+// "SSbbbbbb\n" for a rate of kBitrates.
+size_t format_bitrate(uint32_t bitrate, uint8_t* out, size_t cap);
 
 }  // namespace ugv::scip

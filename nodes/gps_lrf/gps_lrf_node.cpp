@@ -27,8 +27,14 @@ rt::Ring<uint8_t, kLrfRing>& g_lrf_rx = g_lrf.object;
 rt::Ring<uint8_t, kLrfTxRing>& g_lrf_tx = g_lrf_out.object;
 can::CanFrame g_queue[kCanQueue];
 
+// The scan handed to the sender (which packs it at once); static, being 1.5 KiB.
+// The SCIP parser decodes each scan's ranges straight into it (it has no range
+// array of its own), so on a scan only the header is filled in.
+Storage<can::LaserScan> g_scan_storage;
+can::LaserScan& g_scan = g_scan_storage.object;
+
 nmea::NmeaParser gps{nmea::Config{}, "gps_nmea"};
-scip::ScipParser lrf{"lrf_scip"};
+scip::ScipParserCore lrf{g_scan.range_mm, "lrf_scip"};
 scip::ScipDriver driver{scip::DriverConfig{}, "lrf_driver"};
 can::CanTx can_tx{g_queue, can::CanPort{nullptr, &forward}, "gps_lrf_can_tx"};
 can::ScanSender scan_sender{&can_tx, "lrf_scan_sender"};
@@ -46,9 +52,7 @@ static_assert(rt::valid_schedule(kSlots));
 
 rt::Scheduler<5> g_scheduler{kSlots};
 
-// The scan handed to the sender (which packs it at once); static, being 1.5 KiB.
-Storage<can::LaserScan> g_scan_storage;
-can::LaserScan& g_scan = g_scan_storage.object;
+scip::BitrateSink g_board_bitrate{};
 uint8_t g_fix_seq = 0;
 uint32_t g_fixes = 0;
 uint32_t g_velocities = 0;
@@ -133,8 +137,19 @@ void on_sentence(void*, const nmea::Event& event) {
   if (s.type == nmea::SentenceType::Rmc) send_rmc(s.rmc, sample_us);
 }
 
-// A complete scan from the parser (via the driver): converted to the CAN scan and
-// handed to the sender, which packs it before returning.
+// The driver changes the LRF line's rate: what the ring still holds came at the
+// old rate (the consumer may drop what it has not taken), then the board's
+// UART follows.
+void set_lrf_bitrate(void*, uint32_t bitrate) {
+  uint8_t byte = 0;
+  while (g_lrf_rx.pop(byte)) {
+  }
+  if (g_board_bitrate.set != nullptr) g_board_bitrate.set(g_board_bitrate.context, bitrate);
+}
+
+// A complete scan from the parser (via the driver), its ranges already in
+// g_scan: the header completes the CAN scan, which the sender packs before
+// returning (the next scan may then be decoded into the same array).
 void on_scan(void*, const scip::Scan& scan) {
   const uint8_t cluster = scan.echo.cluster == 0 ? 1 : scan.echo.cluster;  // SCIP: 0 means 1
   const uint16_t count = can::range_count(scan.echo.first_step, scan.echo.last_step, cluster);
@@ -152,7 +167,6 @@ void on_scan(void*, const scip::Scan& scan) {
   // reply_tick) is about (last_step + 1) steps after step 0.
   const uint32_t sweep_us = static_cast<uint32_t>((uint64_t{scan.echo.last_step} + 1) * 100000u / 1024u);
   g_scan.start_time_us = scan.reply_tick * kTickUs - sweep_us;
-  for (uint16_t i = 0; i < count; ++i) g_scan.range_mm[i] = scan.range_mm[i];
   if (scan_sender.submit(g_scan)) {
     ++g_scans_submitted;
   } else {
@@ -197,15 +211,18 @@ void start(uint32_t first_tick, can::CanPort port, const Config& config) {
   new (&g_lrf_tx) rt::Ring<uint8_t, kLrfTxRing>();
   new (&g_scan) can::LaserScan();
   new (&gps) nmea::NmeaParser(nmea::Config{}, "gps_nmea");
-  new (&lrf) scip::ScipParser("lrf_scip");
-  new (&driver) scip::ScipDriver(config.lrf, "lrf_driver");
+  new (&lrf) scip::ScipParserCore(g_scan.range_mm, "lrf_scip");
   new (&can_tx) can::CanTx(g_queue, can::CanPort{nullptr, &forward}, "gps_lrf_can_tx");
   new (&scan_sender) can::ScanSender(&can_tx, "lrf_scan_sender");
   new (&beat) NodeBeat(&can_tx, can::id::gps_lrf_heartbeat, can::id::gps_lrf_status, "gps_lrf_beat");
   gps.set_inbox(&g_gps_rx, kGpsBudget);
   gps.connect(&on_sentence, nullptr);
   lrf.set_inbox(&g_lrf_rx, kLrfBudget);
-  driver.connect(lrf, scip::ring_sink(g_lrf_tx));
+  g_board_bitrate = config.lrf_bitrate;
+  scip::DriverConfig lrf_config = config.lrf;
+  if (config.lrf_bitrate.set == nullptr) lrf_config.bitrate = 0;  // a UART that cannot follow
+  new (&driver) scip::ScipDriver(lrf_config, "lrf_driver");
+  driver.connect(lrf, scip::ring_sink(g_lrf_tx), scip::BitrateSink{nullptr, &set_lrf_bitrate});
   driver.set_scan_consumer(scip::ScanConsumer{nullptr, &on_scan});
   beat.configure(first_tick, 10, NodeBeat::Hooks{nullptr, &node_counters, &node_mode});
   g_scheduler.start(first_tick);

@@ -4,8 +4,10 @@
 // gps_velocity. The laser range finder (Hokuyo URG-04LX) is brought up and kept
 // scanning by the SCIP driver, whose commands go into a transmit ring the board
 // drains to the LRF UART; its replies go through the SCIP parser, and every
-// complete scan is sent over CAN by the scan sender. Heartbeat every 100 ms,
-// status every second. One slot table; no heap.
+// complete scan is sent over CAN by the scan sender. Given the board's setter
+// for the LRF UART's rate (Config), the driver moves the line to 750000 baud,
+// where every revolution's full scan fits. Heartbeat every 100 ms, status
+// every second. One slot table; no heap.
 #include <cstdint>
 
 #include "machines/can/can_tx.hpp"
@@ -20,9 +22,12 @@ namespace ugv::nodes::gps_lrf {
 // GPS at 38400 baud: 3.84 bytes/ms, drained 32 per tick: the ring covers 16 ms.
 inline constexpr size_t kGpsRing = 64;
 inline constexpr uint16_t kGpsBudget = 32;
-// LRF at 115200 baud: 11.5 bytes/ms, drained 64 per tick: the ring covers 11 ms.
-inline constexpr size_t kLrfRing = 128;
-inline constexpr uint16_t kLrfBudget = 64;
+// LRF at 750000 baud (what the driver switches the line to): 75 bytes/ms,
+// drained 128 per tick (1.7 times the line, so a late release is caught up
+// within two ticks); the ring covers 6.8 ms of line, a release late by five
+// ticks and more (at 115200: 44 ms).
+inline constexpr size_t kLrfRing = 512;
+inline constexpr uint16_t kLrfBudget = 128;
 // Commands are at most 16 bytes and the driver awaits each answer: room for two.
 inline constexpr size_t kLrfTxRing = 32;
 // Scan window (8) + reserve (4) for GPS, heartbeat and status frames.
@@ -30,6 +35,11 @@ inline constexpr uint16_t kCanQueue = 12;
 
 struct Config {
   scip::DriverConfig lrf{};
+  // The board's setter for the LRF UART's bit rate (receiver and transmitter),
+  // which the driver calls at start-up, after SS and RS, and while it hunts
+  // for the sensor's rate. None: the UART keeps its rate, and the driver is
+  // then configured not to switch.
+  scip::BitrateSink lrf_bitrate{};
 };
 
 // Prepares the node to run from logical tick `first_tick`, sending through `port`.

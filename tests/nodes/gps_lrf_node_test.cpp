@@ -128,7 +128,7 @@ TEST(GpsLrfNode, RmcBecomesVelocityWhenValid) {
 TEST(GpsLrfNode, DriverStartUpCommands) {
   NodeRun r;
   r.ticks(2);
-  EXPECT_EQ(r.commands(), "QT\n");
+  EXPECT_EQ(r.commands(), "\nQT\n");  // the probe begins with an LF of its own
   r.lrf(scip_test::simple_reply("QT", "00"));
   EXPECT_EQ(r.commands(), "BM\n");
   r.lrf(scip_test::simple_reply("BM", "00"));
@@ -136,6 +136,33 @@ TEST(GpsLrfNode, DriverStartUpCommands) {
   r.lrf(scip_test::simple_reply(scip_test::md_echo("MD", 44, 725, 1, 0, 0), "00"));
   EXPECT_EQ(r.commands(), "");
   EXPECT_TRUE(node::lrf_driver().state() == ugv::scip::DriverState::Streaming);
+}
+
+TEST(GpsLrfNode, TheDriverSetsTheBoardsLrfBitRate) {
+  // With the board's bit-rate setter in its Config, the node's driver moves the
+  // line to 750000 after the probe, and the board's UART follows its "00".
+  struct Board {
+    std::vector<uint32_t> rates;
+    static void set(void* self, uint32_t bitrate) { static_cast<Board*>(self)->rates.push_back(bitrate); }
+  };
+  static Board board;
+  board.rates.clear();
+  node::Config config;
+  config.lrf_bitrate = ugv::scip::BitrateSink{&board, &Board::set};
+  NodeRun r;
+  node::start(kFirst, r.wire.port(), config);  // again, now with the setter
+  r.ticks(2);
+  EXPECT_EQ(r.commands(), "\nQT\n");
+  EXPECT_EQ(board.rates, (std::vector<uint32_t>{115200}));  // opened at the power-on rate
+  r.lrf(scip_test::simple_reply("QT", "00"));
+  EXPECT_EQ(r.commands(), "SS750000\n");
+  r.lrf(scip_test::simple_reply("SS750000", "00"));
+  EXPECT_EQ(board.rates, (std::vector<uint32_t>{115200, 750000}));
+  EXPECT_EQ(node::lrf_driver().line_bitrate(), 750000u);
+  EXPECT_EQ(r.commands(), "");  // the sensor settles at its new rate
+  r.ticks(100);
+  EXPECT_EQ(r.commands(), "BM\n");
+  EXPECT_EQ(node::counters().scip_errors, 0u);
 }
 
 TEST(GpsLrfNode, FullScanReachesTheReceiver) {

@@ -613,3 +613,56 @@ TEST(ScipParser, ReplyTickIsTheTickOfItsFirstByte) {
   EXPECT_EQ(t.r.scans[0].reply_offset, 8u);
   EXPECT_GE(t.p.budget_exhausted(), 3u);
 }
+
+TEST(ScipParser, BitRateReplies) {
+  Rig t;
+  t.in(simple_reply("SS750000", "00") + simple_reply("SS115200", "03") + simple_reply("SS038400", "04") +
+       simple_reply("SS750000;tag", "00"));
+  ASSERT_EQ(t.r.replies.size(), 3u);
+  EXPECT_EQ(t.r.replies[0].echo.command, Command::SS);
+  EXPECT_TRUE(t.r.replies[0].status.is("00"));
+  EXPECT_TRUE(t.r.replies[1].status.is("03"));  // already at that rate: a success
+  ASSERT_EQ(t.r.errors.size(), 1u);
+  EXPECT_EQ(t.r.errors[0].kind, ErrorKind::Status);
+  EXPECT_EQ(t.r.errors[0].command, Command::SS);
+  EXPECT_TRUE(t.r.errors[0].status.is("04"));
+  EXPECT_EQ(t.r.replies[2].echo.command, Command::SS);
+  // Not an SS echo: a rate of five digits, or letters in it.
+  Rig u;
+  u.in(simple_reply("SS75000", "00") + simple_reply("SS7500x0", "00"));
+  EXPECT_TRUE(u.r.replies.empty());
+  EXPECT_EQ(u.p.counters().framing_errors, 2u);
+}
+
+TEST(ScipParser, RestartLineDropsTheUnfinishedLine) {
+  Rig t;
+  t.in("\x13\x77garbled at the old rate");
+  const uint64_t before = t.p.bytes();
+  t.p.restart_line();
+  EXPECT_EQ(t.p.bytes(), before);  // dropped, but still counted as input
+  EXPECT_FALSE(t.p.unfinished());
+  t.in(simple_reply("QT", "00"));
+  ASSERT_EQ(t.r.replies.size(), 1u);
+  EXPECT_EQ(t.r.replies[0].echo.command, Command::QT);
+  EXPECT_EQ(t.r.replies[0].reply_offset, before);
+  EXPECT_EQ(t.p.counters().errors(), 0u);
+  // An overlong line being dropped to its LF ends there too.
+  t.in(std::string(200, 'x'));
+  const uint32_t framing = t.p.counters().framing_errors;
+  t.p.restart_line();
+  t.in(simple_reply("BM", "00"));
+  EXPECT_EQ(t.r.replies.size(), 2u);
+  EXPECT_EQ(t.p.counters().framing_errors, framing);
+}
+
+TEST(ScipParser, DecodesIntoALentRangeArray) {
+  uint16_t lent[kMaxReturns] = {};
+  ScipParserCore p(lent);
+  Recorder r;
+  p.connect(r.listener());
+  const std::vector<uint32_t> ranges = pattern(682);
+  feed(p, scan_reply(kMdEcho, 7, ranges));
+  ASSERT_EQ(r.scans.size(), 1u);
+  for (size_t i = 0; i < ranges.size(); ++i) ASSERT_EQ(lent[i], ranges[i]) << i;
+  EXPECT_EQ(ranges_of(r.scans[0]), ranges);
+}

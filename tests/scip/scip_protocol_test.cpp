@@ -121,6 +121,21 @@ TEST(ScipProtocol, FormatsCommandLines) {
   EXPECT_EQ(text(out, 3), "RS\n");
   EXPECT_EQ(format_command(Command::MD, out, sizeof out), 0u);
   EXPECT_EQ(format_command(Command::QT, out, 2), 0u);
+  EXPECT_EQ(format_command(Command::SS, out, sizeof out), 0u);  // needs its rate
+}
+
+TEST(ScipProtocol, FormatsBitRateLines) {
+  uint8_t out[kMaxCommandLine];
+  ASSERT_EQ(format_bitrate(750000, out, sizeof out), 9u);
+  EXPECT_EQ(text(out, 9), "SS750000\n");
+  ASSERT_EQ(format_bitrate(19200, out, sizeof out), 9u);
+  EXPECT_EQ(text(out, 9), "SS019200\n");
+  EXPECT_EQ(format_bitrate(38400, out, sizeof out), 0u);  // not a URG-04LX rate
+  EXPECT_EQ(format_bitrate(1000000, out, sizeof out), 0u);
+  EXPECT_EQ(format_bitrate(115200, out, 8), 0u);
+  for (uint32_t r : kBitrates) EXPECT_TRUE(is_bitrate(r)) << r;
+  EXPECT_FALSE(is_bitrate(0));
+  EXPECT_TRUE(is_bitrate(kPowerOnBitrate));
 }
 
 TEST(ScipProtocol, StatusMeanings) {
@@ -140,6 +155,12 @@ TEST(ScipProtocol, StatusMeanings) {
   EXPECT_FALSE(status_ok(Command::QT, Protocol::Scip20, st("0E"), false));
   EXPECT_TRUE(status_ok(Command::Scip20, Protocol::Scip11, st("0"), false));
   EXPECT_FALSE(status_ok(Command::G, Protocol::Scip11, st("1"), true));
+  EXPECT_TRUE(status_ok(Command::SS, Protocol::Scip20, st("00"), false));   // changed
+  EXPECT_TRUE(status_ok(Command::SS, Protocol::Scip20, st("03"), false));   // already at that rate
+  EXPECT_FALSE(status_ok(Command::SS, Protocol::Scip20, st("02"), false));  // not a rate
+  EXPECT_FALSE(status_ok(Command::SS, Protocol::Scip20, st("04"), false));  // not for this model
+  EXPECT_STREQ(command_name(Command::SS), "SS");
+  EXPECT_EQ(range_width(Command::SS), 0);
   EXPECT_STREQ(command_name(Command::Scip20), "SCIP2.0");
   EXPECT_STREQ(command_name(Command::G), "G");
   EXPECT_EQ(range_width(Command::MD), 3);

@@ -1,5 +1,6 @@
 #pragma once
 // Records everything a ScipParser reports, for the host tests.
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -8,7 +9,10 @@
 namespace scip_test {
 
 struct Recorder {
+  // Each with its ranges copied (a Scan's range_mm points into the parser's
+  // array, which the next scan overwrites).
   std::vector<ugv::scip::Scan> scans;
+  std::deque<std::vector<uint16_t>> ranges;
   std::vector<ugv::scip::Reply> replies;
   std::vector<ugv::scip::Error> errors;
   std::vector<std::string> info;
@@ -21,7 +25,9 @@ struct Recorder {
     l.context = this;
     l.scan = [](void* c, const ugv::scip::Scan& s) {
       auto* self = static_cast<Recorder*>(c);
+      self->ranges.emplace_back(s.range_mm, s.range_mm + s.count);
       self->scans.push_back(s);
+      self->scans.back().range_mm = self->ranges.back().data();
       std::string e = std::string("scan ") + ugv::scip::command_name(s.echo.command) + " " + s.status.code +
                       " t=" + std::to_string(s.timestamp_ms) + " n=" + std::to_string(s.count) +
                       " @" + std::to_string(s.reply_offset);
@@ -57,7 +63,7 @@ struct Recorder {
   }
 };
 
-inline void feed(ugv::scip::ScipParser& p, const std::string& bytes) {
+inline void feed(ugv::scip::ScipParserCore& p, const std::string& bytes) {
   p.feed(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
 }
 

@@ -1,0 +1,484 @@
+#include "hostsim/sim/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "boards/host/host_board.hpp"
+#include "boards/sim/lockstep.hpp"
+#include "hostsim/bus/can_bus.hpp"
+#include "hostsim/report/contour.hpp"
+#include "hostsim/scenario/scenario_world.hpp"
+#include "hostsim/sensors/uart.hpp"
+#include "nodes/compass/compass_node.hpp"
+#include "nodes/gps_lrf/gps_lrf_node.hpp"
+#include "nodes/master/master_node.hpp"
+#include "runtime/ticklog.hpp"
+
+namespace ugv::hostsim::sim {
+namespace {
+
+namespace master = ugv::nodes::master;
+namespace compass = ugv::nodes::compass;
+namespace gps_lrf = ugv::nodes::gps_lrf;
+
+constexpr int64_t kTickNs = 1'000'000;
+constexpr uint32_t kTickUs = 1000;
+// The nodes boot at different instants: their tick counters (and clocks) differ
+// by these at simulation time 0. The gps_lrf node's clock wraps during a run.
+constexpr uint32_t kMasterFirstTick = 1;
+constexpr uint32_t kCompassFirstTick = 7'919;
+constexpr uint32_t kGpsLrfFirstTick = 4'294'667u;  // its µs clock wraps 300 s into the run
+
+// The pieces of the loop that the nodes' C-style callbacks reach.
+struct Loop {
+  scenario::ScenarioWorld* world = nullptr;
+  sensors::UartTx* lrf_command_line = nullptr;
+  uint32_t lrf_uart_baud = 115200;
+  uint64_t lrf_framing_errors = 0;
+  uint64_t command_framing_errors = 0;
+};
+Loop g_loop;
+
+void set_lrf_bitrate(void*, uint32_t bitrate) {
+  g_loop.lrf_uart_baud = bitrate;
+  g_loop.lrf_command_line->set_baud(bitrate);
+}
+
+dead_reckoning::EncoderCounts read_encoders(void*) {
+  dead_reckoning::EncoderCounts c;
+  c.left = g_loop.world->world.tank().encoder_left();
+  c.right = g_loop.world->world.tank().encoder_right();
+  return c;
+}
+
+void write_pwm(void*, const pwm::PwmDuty& d) {
+  world::PwmDuties w;
+  w.right_forward = d.duty[pwm::kRightForward];
+  w.right_back = d.duty[pwm::kRightBack];
+  w.left_forward = d.duty[pwm::kLeftForward];
+  w.left_back = d.duty[pwm::kLeftBack];
+  g_loop.world->world.set_duties(w);
+}
+
+template <class Ring>
+uint64_t push_bytes(Ring& ring, const std::vector<uint8_t>& bytes) {
+  uint64_t lost = 0;
+  for (uint8_t b : bytes) lost += ring.push(b) ? 0 : 1;
+  return lost;
+}
+
+master::Config master_config(const scenario::Scenario& s) {
+  master::Config c;
+  const world::TankParams& t = s.tank;
+  // A calibrated vehicle: counts per metre of ground travel (the slip measured
+  // on a known distance), b_eff from turning in place against the compass.
+  c.dead_reckoning.left_counts_per_m = t.encoder_ticks_per_m / (1.0 - t.slip_left);
+  c.dead_reckoning.right_counts_per_m = t.encoder_ticks_per_m / (1.0 - t.slip_right);
+  c.dead_reckoning.track_width_m = t.effective_track_m;
+  c.controller.wheel_radius_m = t.sprocket_radius_m;
+  c.controller.track_width_m = t.effective_track_m;
+  c.controller.omega_max_radps = t.top_speed_mps / t.sprocket_radius_m;
+  c.controller.max_speed_mps = t.top_speed_mps;
+  c.pwm.omega_max_radps = c.controller.omega_max_radps;
+  c.mapper.transform.mount_x_fwd_m = s.lrf.mount_forward_m;
+  // Guidance treats the vehicle as a point, so obstacles grow by the radius of
+  // the circle around the hull (its corners sweep that when it turns), not by
+  // its half-width alone.
+  c.mapper.vehicle_half_width_m = std::hypot(0.5 * t.length_m, 0.5 * t.width_m);
+  c.mapper.restricted_level = s.ptem.threshold;
+  // NF is the site's frame: the RTK base is surveyed in.
+  c.gps.origin_given = true;
+  c.gps.origin_lat_deg = s.site.origin_lat_deg;
+  c.gps.origin_lon_deg = s.site.origin_lon_deg;
+  if (s.mission.waypoints.size() > guidance::Waypoints::kCapacity) {
+    throw std::runtime_error("scenario " + s.name + ": the master holds at most " +
+                             std::to_string(guidance::Waypoints::kCapacity) + " waypoints");
+  }
+  c.mission_count = static_cast<uint8_t>(s.mission.waypoints.size());
+  for (size_t i = 0; i < s.mission.waypoints.size(); ++i) {
+    c.mission[i] = Eigen::Vector2d(s.mission.waypoints[i].x_m, s.mission.waypoints[i].y_m);
+  }
+  c.waypoints.proximity_m = s.mission.proximity_m;
+  c.follower.vt_proximity_m = s.mission.vt_proximity_m;
+  c.start_x_m = s.start.x_m;
+  c.start_y_m = s.start.y_m;
+  c.start_heading_rad = s.start.heading_rad;
+  if (s.ptem.source == scenario::Ptem::Source::Prefed) {
+    if (s.ptem.prefed.size() > master::kMaxPrefed) {
+      throw std::runtime_error("scenario " + s.name + ": at most " + std::to_string(master::kMaxPrefed) +
+                               " prefed obstacles");
+    }
+    c.use_prefed = true;
+    c.prefed_count = static_cast<uint8_t>(s.ptem.prefed.size());
+    const double grow = c.mapper.vehicle_half_width_m + c.mapper.margin_m;
+    for (size_t i = 0; i < s.ptem.prefed.size(); ++i) {
+      const scenario::PrefedObstacle& o = s.ptem.prefed[i];
+      double r = o.radius_m;
+      if (o.sigma_m) {
+        // A given σ fixes the boundary; the master grows every radius by the
+        // vehicle's half-width and margin, so give it the radius that yields it.
+        r = ptem::boundary_radius_m(*o.sigma_m * *o.sigma_m, s.ptem.threshold) - grow;
+      }
+      c.prefed[i] = master::PrefedObstacle{o.x_m, o.y_m, r};
+    }
+  }
+  return c;
+}
+
+void append(void* context, const uint8_t* data, size_t size) {
+  auto* out = static_cast<std::vector<uint8_t>*>(context);
+  out->insert(out->end(), data, data + size);
+}
+
+// The nearest confirmed track to (x, y) within 1 m, or null.
+const mapper::Track* nearest_track(const mapper::TrackTable& tracks, double x, double y) {
+  const mapper::Track* best = nullptr;
+  double best_d = 1.0;
+  for (uint8_t i = 0; i < tracks.size(); ++i) {
+    const mapper::Track& t = tracks.track(i);
+    const double d = std::hypot(t.x_m - x, t.y_m - y);
+    if (t.confirmed && d < best_d) {
+      best_d = d;
+      best = &t;
+    }
+  }
+  return best;
+}
+
+// A point in the body frame of a pose (x forward, y right).
+std::pair<double, double> in_body(double px, double py, double x, double y, double heading) {
+  const double dx = px - x, dy = py - y, c = std::cos(heading), s = std::sin(heading);
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
+double heading_of(double rad) { return std::remainder(rad, 2.0 * 3.14159265358979323846); }
+
+}  // namespace
+
+SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) {
+  scenario::Scenario s = scenario_in;
+  if (options.seed) s.seed = *options.seed;
+  if (options.time_limit_s) s.time_limit_s = *options.time_limit_s;
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  SimResult result;
+  result.scenario = s.name;
+  result.seed = s.seed;
+  result.waypoint_count = static_cast<int>(s.mission.waypoints.size());
+
+  // Slot times: host measurements (they vary from run to run; nothing else
+  // does), or the lockstep clock, which makes every output reproducible.
+  boards::sim::Lockstep virtual_clock(kTickUs);
+  if (options.slot_clock == SimOptions::SlotClock::Host) {
+    boards::host::install_clock();
+  } else {
+    virtual_clock.install();
+  }
+  scenario::ScenarioWorld w(s);
+  sensors::UartTx lrf_command_line(s.lrf.baud);
+  g_loop = Loop{};
+  g_loop.world = &w;
+  g_loop.lrf_command_line = &lrf_command_line;
+  g_loop.lrf_uart_baud = s.lrf.baud;
+
+  bus::BusParams bp;
+  bus::CanBus can_bus(bp);
+  const int master_node = can_bus.attach("master", [](const can::CanFrame& f, int64_t t_ns) {
+    can::CanFrame rx = f;
+    // The master's clock: its tick count times 1 ms, from its boot.
+    rx.time_us = static_cast<uint32_t>((t_ns / 1000) + int64_t{kMasterFirstTick} * kTickUs);
+    master::can_rx().push(rx);
+  });
+  const int compass_node = can_bus.attach("compass", [](const can::CanFrame&, int64_t) {});
+  const int gps_lrf_node = can_bus.attach("gps_lrf", [](const can::CanFrame&, int64_t) {});
+  if (options.keep_can_log) {
+    can_bus.set_observer([&result](const bus::Delivered& d) { result.can_log.push_back({d.end_ns, d.frame}); });
+  }
+
+  // One tick log per node: the runtime traces into whichever is installed.
+  static rt::TickLog<65536> master_log, compass_log, gps_lrf_log;
+  master_log.clear();
+  compass_log.clear();
+  gps_lrf_log.clear();
+
+  compass::Config cc;
+  cc.variation_deg = s.compass.variation_deg;
+  rt::install_ticklog(&compass_log);
+  compass::start(kCompassFirstTick, can_bus.port(compass_node), cc);
+  gps_lrf::Config gc;
+  gc.lrf_bitrate = scip::BitrateSink{nullptr, &set_lrf_bitrate};
+  rt::install_ticklog(&gps_lrf_log);
+  gps_lrf::start(kGpsLrfFirstTick, can_bus.port(gps_lrf_node), gc);
+  rt::install_ticklog(&master_log);
+  master::start(kMasterFirstTick, can_bus.port(master_node), master::Board{nullptr, &read_encoders, &write_pwm},
+                master_config(s));
+
+  const uint64_t limit_ticks = static_cast<uint64_t>(std::llround(s.time_limit_s * 1000.0));
+  const uint64_t sample_every = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(options.sample_period_s * 1000.0)));
+  std::vector<uint8_t> bytes;
+  std::vector<uint32_t> bauds;
+  uint64_t lrf_lost = 0, gps_lost = 0, compass_lost = 0;
+  uint32_t mapped_seen = 0;
+  int last_index = 0;
+  bool done = false;
+  double prev_x = s.start.x_m, prev_y = s.start.y_m;
+  std::vector<ObstacleResult> relative(s.obstacles.cylinders.size());
+  uint64_t k = 0;
+  for (; k < limit_ticks && !done; ++k) {
+    const int64_t t = static_cast<int64_t>(k) * kTickNs;
+    // 1. sensor lines
+    bytes.clear();
+    w.compass.poll(t, bytes);
+    compass_lost += push_bytes(compass::uart_rx(), bytes);
+    bytes.clear();
+    w.gps.poll(t, bytes);
+    gps_lost += push_bytes(gps_lrf::gps_rx(), bytes);
+    bytes.clear();
+    bauds.clear();
+    w.lrf.poll(t, bytes, bauds);
+    for (size_t i = 0; i < bytes.size(); ++i) {
+      // A byte sent at another rate than the UART's is a framing error, not data.
+      if (bauds[i] != g_loop.lrf_uart_baud) {
+        ++g_loop.lrf_framing_errors;
+        continue;
+      }
+      lrf_lost += gps_lrf::lrf_rx().push(bytes[i]) ? 0 : 1;
+    }
+    // 2. the bus
+    can_bus.advance_to(t);
+    // 3. the nodes
+    rt::install_ticklog(&compass_log);
+    const uint32_t ct = kCompassFirstTick + static_cast<uint32_t>(k);
+    compass::run_tick(ct, ct);
+    rt::install_ticklog(&gps_lrf_log);
+    const uint32_t gt = kGpsLrfFirstTick + static_cast<uint32_t>(k);
+    gps_lrf::run_tick(gt, gt);
+    {
+      // The node's commands leave at its UART's rate.
+      std::string cmd;
+      uint8_t b;
+      while (gps_lrf::lrf_tx().pop(b)) cmd.push_back(static_cast<char>(b));
+      if (!cmd.empty()) lrf_command_line.send(cmd, t);
+      bytes.clear();
+      bauds.clear();
+      lrf_command_line.deliver(t + kTickNs, bytes, &bauds);
+      std::string got;
+      for (size_t i = 0; i < bytes.size(); ++i) {
+        if (bauds[i] != w.lrf.baud()) {
+          ++g_loop.command_framing_errors;
+          continue;
+        }
+        got.push_back(static_cast<char>(bytes[i]));
+      }
+      if (!got.empty()) w.lrf.receive(got, t + kTickNs);
+    }
+    rt::install_ticklog(&master_log);
+    const uint32_t mt = kMasterFirstTick + static_cast<uint32_t>(k);
+    master::run_tick(mt, mt);
+    // 4. the world
+    w.world.step();
+    virtual_clock.advance();
+
+    const world::Pose& p = w.world.tank().pose();
+    result.path_length_m += std::hypot(p.x_m - prev_x, p.y_m - prev_y);
+    prev_x = p.x_m;
+    prev_y = p.y_m;
+    const guidance::WaypointStatus& ws = master::waypoints().status();
+    const bool finished = master::waypoints().state() == guidance::WaypointsState::Done;
+    while (last_index < ws.index || (finished && last_index < ws.count)) {
+      const auto& wp = s.mission.waypoints[static_cast<size_t>(last_index)];
+      result.waypoints_reached.push_back({last_index, wp.x_m, wp.y_m, (k + 1) * 1e-3});
+      ++last_index;
+    }
+    if (options.keep_laser_hits && master::mapper().stats().scans_mapped != mapped_seen) {
+      mapped_seen = master::mapper().stats().scans_mapped;
+      const mapper::ScanPoints& pts = master::mapper().last_points();
+      for (uint16_t i = 0; i < pts.count; ++i) {
+        if (pts.is_valid(i)) result.laser_hits.emplace_back(pts.x_m[i], pts.y_m[i]);
+      }
+    }
+    if (k % sample_every == 0) {
+      Sample sm{};
+      sm.t_s = (k + 1) * 1e-3;
+      const world::VehicleState vs = w.world.state_at(w.world.time_ns());
+      sm.x_m = p.x_m;
+      sm.y_m = p.y_m;
+      sm.heading_rad = heading_of(p.heading_rad);
+      sm.speed_mps = vs.speed_mps;
+      const dead_reckoning::Pose& est = master::dead_reckoning().pose();
+      sm.est_x_m = est.x_m;
+      sm.est_y_m = est.y_m;
+      sm.est_heading_rad = est.heading_rad;
+      sm.vt_x_m = master::virtual_target().position().x();
+      sm.vt_y_m = master::virtual_target().position().y();
+      sm.cmd_heading_rad = master::follower().command().heading_rad;
+      sm.cmd_speed_mps = master::follower().command().speed_mps;
+      sm.clearance_m = w.world.clearance_m();
+      sm.waypoint_index = ws.index;
+      sm.guidance_mode = static_cast<int>(master::follower().state());
+      result.samples.push_back(sm);
+      for (size_t i = 0; i < s.obstacles.cylinders.size(); ++i) {
+        const world::Circle& c = s.obstacles.cylinders[i];
+        const double range = std::hypot(c.centre_m.x() - p.x_m, c.centre_m.y() - p.y_m);
+        const mapper::Track* t = nearest_track(master::mapper().tracks(), c.centre_m.x(), c.centre_m.y());
+        if (t == nullptr || range < 0.5 || range > 3.5) continue;
+        const auto truth = in_body(c.centre_m.x(), c.centre_m.y(), p.x_m, p.y_m, p.heading_rad);
+        const auto mapped = in_body(t->x_m, t->y_m, est.x_m, est.y_m, est.heading_rad);
+        const double e = std::hypot(mapped.first - truth.first, mapped.second - truth.second);
+        relative[i].relative_error_mean_m += e;
+        relative[i].relative_error_max_m = std::max(relative[i].relative_error_max_m, e);
+        ++relative[i].relative_samples;
+      }
+    }
+    if (w.world.collided() && !result.collision) {
+      result.collision = true;
+      result.collision_t_s = (k + 1) * 1e-3;
+      done = true;
+    }
+    if (finished && master::controller().state() == controller::TankControllerState::Stopped &&
+        std::abs(w.world.state_at(w.world.time_ns()).speed_mps) < 1e-3) {
+      done = true;
+    }
+    if (options.progress && k % 1000 == 999) options.progress((k + 1) * 1e-3, s.time_limit_s);
+  }
+  const uint64_t ticks_run = k;
+  const auto wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  result.mission_time_s = ticks_run * 1e-3;
+  result.wall_s = wall;
+  result.sim_speed = wall > 0 ? result.mission_time_s / wall : 0.0;
+  result.min_clearance_m = w.world.min_clearance_m();
+  result.final_x_m = w.world.tank().pose().x_m;
+  result.final_y_m = w.world.tank().pose().y_m;
+  double sum_e = 0, sum_h = 0;
+  for (const Sample& sm : result.samples) {
+    const double e = std::hypot(sm.est_x_m - sm.x_m, sm.est_y_m - sm.y_m);
+    const double h = std::abs(std::remainder(sm.est_heading_rad - sm.heading_rad, 2 * 3.14159265358979323846)) *
+                     57.295779513082320876798;
+    sum_e += e;
+    sum_h += h;
+    result.pose_error_max_m = std::max(result.pose_error_max_m, e);
+    result.heading_error_max_deg = std::max(result.heading_error_max_deg, h);
+  }
+  if (!result.samples.empty()) {
+    result.pose_error_mean_m = sum_e / result.samples.size();
+    result.heading_error_mean_deg = sum_h / result.samples.size();
+  }
+  const bool all_reached = static_cast<int>(result.waypoints_reached.size()) == result.waypoint_count;
+  result.success = all_reached && !result.collision;
+  result.outcome = result.collision ? "collision" : (all_reached ? "mission complete" : "time limit");
+
+  // Obstacles: the nearest confirmed track to each true cylinder.
+  const mapper::TrackTable& tracks = master::mapper().tracks();
+  for (size_t ci = 0; ci < s.obstacles.cylinders.size(); ++ci) {
+    const world::Circle& c = s.obstacles.cylinders[ci];
+    ObstacleResult o = relative[ci];
+    if (o.relative_samples > 0) o.relative_error_mean_m /= o.relative_samples;
+    o.x_m = c.centre_m.x();
+    o.y_m = c.centre_m.y();
+    o.r_m = c.radius_m;
+    double best = 1e9;
+    for (uint8_t i = 0; i < tracks.size(); ++i) {
+      const mapper::Track& tr = tracks.track(i);
+      const double d = std::hypot(tr.x_m - o.x_m, tr.y_m - o.y_m);
+      if (tr.confirmed && d < best && d < 1.0) {
+        best = d;
+        o.mapped = true;
+        o.mapped_x_m = tr.x_m;
+        o.mapped_y_m = tr.y_m;
+        o.mapped_r_m = tr.r_m;
+        o.centre_error_m = d;
+        o.radius_error_m = tr.r_m - c.radius_m;
+        o.hits = tr.hits;
+      }
+    }
+    result.obstacles.push_back(o);
+  }
+
+  result.bus_load_mean = can_bus.load();
+  result.bus_load_peak = can_bus.peak_window_load();
+  result.bus_frames = can_bus.frames();
+  result.bus_stats = can_bus.format_stats();
+
+  auto add_slots = [&result](const char* node, const rt::SchedulerCore& sch) {
+    for (uint8_t i = 0; i < sch.slot_count(); ++i) {
+      const rt::SlotStats& st = sch.stats(i);
+      SlotResult r;
+      r.node = node;
+      r.slot = sch.slot(i).name;
+      r.period_ticks = sch.slot(i).period_ticks;
+      r.runs = st.runs;
+      r.max_us = st.max_us;
+      r.mean_us = st.runs == 0 ? 0.0 : static_cast<double>(st.total_us) / st.runs;
+      r.overruns = st.overruns;
+      r.slips = st.slips;
+      result.slots.push_back(r);
+    }
+  };
+  add_slots("compass", compass::scheduler());
+  add_slots("gps_lrf", gps_lrf::scheduler());
+  add_slots("master", master::scheduler());
+
+  const master::Counters mc = master::counters();
+  const gps_lrf::Counters gc2 = gps_lrf::counters();
+  result.counters = {
+      {"master.scans_received", mc.scans_received},     {"master.scans_dropped", mc.scans_dropped},
+      {"master.scans_unusable", mc.scans_unusable},     {"master.scans_mapped", mc.scans_mapped},
+      {"master.compass_samples", mc.compass_samples},   {"master.gps_fixes", mc.gps_fixes},
+      {"master.can_rx_overflows", mc.can_rx_overflows}, {"master.can_dropped", mc.can_dropped},
+      {"gps_lrf.scans_sent", gc2.scans_sent},           {"gps_lrf.scans_refused", gc2.scans_refused},
+      {"gps_lrf.nmea_rejected", gc2.nmea_rejected},     {"gps_lrf.scip_errors", gc2.scip_errors},
+      {"gps_lrf.can_dropped", gc2.can_dropped},         {"lrf.scans_sent", w.lrf.scans_sent()},
+      {"lrf.scans_skipped", w.lrf.scans_skipped()},     {"lrf.framing_errors", g_loop.lrf_framing_errors},
+      {"uart.bytes_lost", lrf_lost + gps_lost + compass_lost},
+      {"follower.traps", master::follower().traps()},
+      {"follower.side_switches", master::follower().side_switches()},
+  };
+  result.final_guidance = master::follower().state_name();
+
+  // The restricted areas of the final map (what guidance steered by).
+  const guidance::ThreatField& field = master::threat_field();
+  double x0 = s.start.x_m, x1 = s.start.x_m, y0 = s.start.y_m, y1 = s.start.y_m;
+  for (const auto& wp : s.mission.waypoints) {
+    x0 = std::min(x0, wp.x_m), x1 = std::max(x1, wp.x_m), y0 = std::min(y0, wp.y_m), y1 = std::max(y1, wp.y_m);
+  }
+  for (const world::Circle& c : s.obstacles.cylinders) {
+    x0 = std::min(x0, c.centre_m.x()), x1 = std::max(x1, c.centre_m.x());
+    y0 = std::min(y0, c.centre_m.y()), y1 = std::max(y1, c.centre_m.y());
+  }
+  const report::Box box{x0 - 2.0, x1 + 2.0, y0 - 2.0, y1 + 2.0};
+  const auto lines = report::contour_lines(
+      [&field](double x, double y) { return field.value(Eigen::Vector2d(x, y)); }, field.restricted_level(), box,
+      0.02);
+  for (const auto& line : lines) {
+    std::vector<std::pair<double, double>> pts;
+    pts.reserve(line.size());
+    for (const report::Point& q : line) pts.emplace_back(q.x_m, q.y_m);
+    result.restricted_contours.push_back(std::move(pts));
+  }
+
+  char buf[512];
+  rt::Text out(buf, sizeof buf);
+  master::format_status(out);
+  result.master_status = out.c_str();
+  rt::Text out2(buf, sizeof buf);
+  compass::format_status(out2);
+  result.compass_status = out2.c_str();
+  rt::Text out3(buf, sizeof buf);
+  gps_lrf::format_status(out3);
+  result.gps_lrf_status = out3.c_str();
+
+  auto serialise = [&result](const char* name, const rt::TickLogBase& log, const rt::SchedulerCore& sch) {
+    std::vector<uint8_t> data;
+    rt::write_ticklog(log, sch, &append, &data);
+    result.ticklogs.emplace_back(name, std::move(data));
+  };
+  serialise("compass", compass_log, compass::scheduler());
+  serialise("gps_lrf", gps_lrf_log, gps_lrf::scheduler());
+  serialise("master", master_log, master::scheduler());
+  rt::install_ticklog(nullptr);
+  return result;
+}
+
+}  // namespace ugv::hostsim::sim

@@ -1,0 +1,257 @@
+// ugv sim: one scenario in the closed-loop simulation (hostsim/sim): the three
+// nodes, the CAN bus and the world, byte for byte as on the vehicle.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "hostsim/scenario/scenario.hpp"
+#include "hostsim/sim/campaign.hpp"
+#include "hostsim/sim/outputs.hpp"
+#include "hostsim/sim/simulation.hpp"
+#include "tools/command.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: ugv sim [SCENARIO] [--seed N] [--out DIR] [--json] [--time-limit S] [--quiet]\n"
+    "       ugv sim --campaign random [--runs N] [--seed S] [--jobs J] [--out DIR] [--json]\n"
+    "\n"
+    "Runs SCENARIO (a file, or a name in the scenarios folder; default thesis-obstacle-1)\n"
+    "in the lockstep simulation: the compass, gps_lrf and master nodes, the CAN bus at\n"
+    "500 kbit/s with arbitration and real frame lengths, the tank and its sensors emitting\n"
+    "NMEA and SCIP byte streams. Then prints a short summary and writes into DIR\n"
+    "(default out/<scenario>/):\n"
+    "  summary.json      success, waypoints reached with times, collision, min clearance,\n"
+    "                    path length, mission time, mapped obstacles and their errors,\n"
+    "                    bus load, slot times per node, simulation speed\n"
+    "  can.log           every frame on the bus (candump format: `(sec.usec) can0 ID#DATA`)\n"
+    "  compass.ticklog, gps_lrf.ticklog, master.ticklog   binary tick logs (ugv log decode FILE)\n"
+    "  trajectory.svg    obstacles, restricted areas of the final map, laser hits, vehicle\n"
+    "                    and virtual-target paths, waypoints with their circles (north up)\n"
+    "  heading.svg       commanded vs actual heading and speed over time\n"
+    "\n"
+    "  --seed N          the noise seed (default: the scenario's)\n"
+    "  --out DIR         where the files go\n"
+    "  --json            print summary.json on standard output instead of the summary\n"
+    "  --time-limit S    stop after S simulated seconds (default: the scenario's)\n"
+    "  --quiet           no progress line\n"
+    "\n"
+    "Campaign: N random fields (3-8 cylinders of radius 0.1-0.3 m near the legs of a random\n"
+    "3-5 waypoint mission, always with a passage of vehicle width + 0.2 m; run i uses seed\n"
+    "S + i, default N 100, S 1, J 1 worker process). Prints and writes campaign.json (default\n"
+    "DIR out/campaign-random/): success rate, collisions, mean ratio of the path to the\n"
+    "straight legs, and the seeds of the failed runs and of the closest passes; re-run one\n"
+    "alone, with all its files, as `ugv sim random:SEED`.\n"
+    "\n"
+    "The same scenario and seed give the same run, frame for frame. Scenario names are\n"
+    "looked up in ./scenarios, then in the source tree's scenarios/ (UGV_SCENARIOS\n"
+    "overrides both).\n"
+    "Exit status: 0 the mission succeeded (every waypoint, no collision), 1 it did not,\n"
+    "2 bad arguments or scenario.\n";
+
+std::filesystem::path scenarios_dir() {
+  if (const char* env = std::getenv("UGV_SCENARIOS")) return env;
+  if (std::filesystem::is_directory("scenarios")) return "scenarios";
+  return std::filesystem::path(UGV_SOURCE_DIR) / "scenarios";
+}
+
+bool parse_count(const std::string& v, int& out) {
+  char* end = nullptr;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || n < 1 || n > 1000000) return false;
+  out = static_cast<int>(n);
+  return true;
+}
+
+int run_campaign(const std::string& out_dir_arg, int runs, std::optional<uint64_t> seed, int jobs, bool json,
+                 bool quiet) {
+  namespace sim = ugv::hostsim::sim;
+  ugv::hostsim::scenario::Scenario base;
+  try {
+    base = ugv::hostsim::scenario::load_scenario(
+        ugv::hostsim::scenario::resolve_scenario("thesis-obstacle-1", scenarios_dir()));
+  } catch (const std::exception& e) {
+    std::cerr << "ugv sim: " << e.what() << '\n';
+    return 2;
+  }
+  sim::CampaignOptions o;
+  o.runs = runs;
+  o.seed = seed.value_or(1);
+  o.jobs = jobs;
+  const auto start = std::chrono::steady_clock::now();
+  if (!quiet) {
+    o.progress = [&](int done, int total) {
+      std::fprintf(stderr, "\rugv sim: campaign %d/%d runs", done, total);
+      std::fflush(stderr);
+    };
+  }
+  sim::CampaignResult r;
+  try {
+    r = sim::run_campaign(base, o);
+  } catch (const std::exception& e) {
+    std::cerr << "\nugv sim: " << e.what() << '\n';
+    return 1;
+  }
+  if (!quiet) std::fprintf(stderr, "\n");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json j;
+  j["runs"] = runs;
+  j["first_seed"] = o.seed;
+  j["successes"] = r.successes;
+  j["success_rate"] = runs == 0 ? 0.0 : static_cast<double>(r.successes) / runs;
+  j["collisions"] = r.collisions;
+  j["collisions_in_successful_runs"] = r.collisions_in_successful;
+  j["mean_path_ratio"] = r.mean_path_ratio;
+  j["failed_seeds"] = r.failed_seeds;
+  j["closest_pass_seeds"] = r.closest_seeds;
+  j["wall_s"] = wall;
+  nlohmann::json list = nlohmann::json::array();
+  for (const sim::CampaignRun& c : r.runs) {
+    list.push_back({{"seed", c.seed}, {"success", c.success}, {"outcome", c.outcome}, {"collision", c.collision},
+                    {"waypoints_reached", c.waypoints_reached}, {"waypoint_count", c.waypoint_count},
+                    {"obstacles", c.obstacles}, {"path_ratio", c.path_ratio},
+                    {"min_clearance_m", std::isfinite(c.min_clearance_m) ? nlohmann::json(c.min_clearance_m)
+                                                                          : nlohmann::json(nullptr)},
+                    {"mission_time_s", c.mission_time_s}});
+  }
+  j["run_list"] = list;
+  const std::string out_dir = out_dir_arg.empty() ? "out/campaign-random" : out_dir_arg;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  std::ofstream f(std::filesystem::path(out_dir) / "campaign.json");
+  f << j.dump(2) << '\n';
+  if (!f) {
+    std::cerr << "ugv sim: cannot write " << out_dir << "/campaign.json\n";
+    return 1;
+  }
+  if (json) {
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::printf("campaign random, %d runs from seed %llu: %d succeeded (%.1f %%), %d collisions "
+                "(%d in successful runs), mean path / straight legs %.3f; %.0f s\n",
+                runs, static_cast<unsigned long long>(o.seed), r.successes, 100.0 * r.successes / runs,
+                r.collisions, r.collisions_in_successful, r.mean_path_ratio, wall);
+    std::printf("  failed seeds:");
+    for (size_t i = 0; i < r.failed_seeds.size() && i < 20; ++i) std::printf(" %llu", static_cast<unsigned long long>(r.failed_seeds[i]));
+    if (r.failed_seeds.size() > 20) std::printf(" … (%zu, all in campaign.json)", r.failed_seeds.size());
+    std::printf("%s\n  closest passes:", r.failed_seeds.empty() ? " none" : "");
+    for (uint64_t sd : r.closest_seeds) std::printf(" %llu", static_cast<unsigned long long>(sd));
+    std::printf("\n  re-run one: ugv sim random:SEED; written to %s/campaign.json\n", out_dir.c_str());
+  }
+  return r.successes == runs ? 0 : 1;
+}
+
+int run(const std::vector<std::string>& args) {
+  std::string name = "thesis-obstacle-1";
+  std::string out_dir;
+  bool json = false, quiet = false, named = false;
+  std::string campaign;
+  int runs = 100, jobs = 1;
+  ugv::hostsim::sim::SimOptions options;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--json") {
+      json = true;
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (a == "--seed" || a == "--out" || a == "--time-limit" || a == "--campaign" || a == "--runs" ||
+               a == "--jobs") {
+      if (i + 1 >= args.size()) return ugv::tools::usage_error("sim", a + " needs a value");
+      const std::string& v = args[++i];
+      if (a == "--campaign") {
+        if (v != "random") return ugv::tools::usage_error("sim", "the only campaign is `random`, not " + v);
+        campaign = v;
+      } else if (a == "--runs") {
+        if (!parse_count(v, runs)) return ugv::tools::usage_error("sim", "bad run count: " + v);
+      } else if (a == "--jobs") {
+        if (!parse_count(v, jobs) || jobs > 64) return ugv::tools::usage_error("sim", "bad job count: " + v);
+      } else if (a == "--out") {
+        out_dir = v;
+      } else {
+        char* end = nullptr;
+        if (a == "--seed") {
+          const unsigned long long seed = std::strtoull(v.c_str(), &end, 10);
+          if (v.empty() || *end != '\0' || v[0] == '-') return ugv::tools::usage_error("sim", "bad seed: " + v);
+          options.seed = seed;
+        } else {
+          const double limit = std::strtod(v.c_str(), &end);
+          if (v.empty() || *end != '\0' || !(limit > 0)) return ugv::tools::usage_error("sim", "bad time limit: " + v);
+          options.time_limit_s = limit;
+        }
+      }
+    } else if (!a.empty() && a[0] == '-') {
+      return ugv::tools::usage_error("sim", "unknown option " + a);
+    } else if (named) {
+      return ugv::tools::usage_error("sim", "one scenario at a time (got " + name + " and " + a + ")");
+    } else {
+      name = a;
+      named = true;
+    }
+  }
+  if (!campaign.empty()) {
+    if (named) return ugv::tools::usage_error("sim", "a campaign makes its own scenarios (got " + name + ")");
+    return run_campaign(out_dir, runs, options.seed, jobs, json, quiet);
+  }
+  ugv::hostsim::scenario::Scenario scenario;
+  try {
+    if (name.rfind("random:", 0) == 0) {
+      int seed = 0;
+      if (!parse_count(name.substr(7), seed)) return ugv::tools::usage_error("sim", "bad random field: " + name);
+      const auto base = ugv::hostsim::scenario::load_scenario(
+          ugv::hostsim::scenario::resolve_scenario("thesis-obstacle-1", scenarios_dir()));
+      scenario = ugv::hostsim::sim::random_scenario(base, static_cast<uint64_t>(seed));
+    } else {
+      scenario = ugv::hostsim::scenario::load_scenario(ugv::hostsim::scenario::resolve_scenario(name, scenarios_dir()));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "ugv sim: " << e.what() << '\n';
+    return 2;
+  }
+  if (out_dir.empty()) {
+    std::string dir_name = scenario.name;
+    for (char& c : dir_name) c = c == ':' ? '-' : c;
+    out_dir = "out/" + dir_name;
+  }
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto last_print = wall_start;
+  bool printed = false;
+  if (!quiet) {
+    options.progress = [&](double t_s, double limit_s) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - wall_start < std::chrono::seconds(2) || now - last_print < std::chrono::milliseconds(500)) return;
+      last_print = now;
+      printed = true;
+      std::fprintf(stderr, "\rugv sim: %s %.0f s simulated (limit %.0f s)", scenario.name.c_str(), t_s, limit_s);
+      std::fflush(stderr);
+    };
+  }
+  ugv::hostsim::sim::SimResult result;
+  try {
+    result = ugv::hostsim::sim::run(scenario, options);
+    if (printed) std::fprintf(stderr, "\n");
+    ugv::hostsim::sim::write_outputs(result, scenario, out_dir);
+  } catch (const std::exception& e) {
+    if (printed) std::fprintf(stderr, "\n");
+    std::cerr << "ugv sim: " << e.what() << '\n';
+    return 1;
+  }
+  if (json) {
+    std::cout << ugv::hostsim::sim::summary_json(result).dump(2) << '\n';
+  } else {
+    std::cout << ugv::hostsim::sim::human_summary(result) << "  written to " << out_dir << "/\n";
+  }
+  return result.success ? 0 : 1;
+}
+
+}  // namespace
+
+UGV_COMMAND(sim, "sim", "run a scenario in the closed-loop simulation (the README's first command)", kUsage, &run);
