@@ -96,7 +96,9 @@ function(ugv_add_children dir)
   file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_SOURCE_DIR}/${dir} ${CMAKE_SOURCE_DIR}/${dir}/*)
   list(SORT children)
   foreach(child IN LISTS children)
-    if(DEFINED UGV_COMPONENTS AND NOT UGV_COMPONENTS STREQUAL "" AND NOT child IN_LIST UGV_COMPONENTS)
+    # nodes/common is what every node builds on: never left out.
+    if(DEFINED UGV_COMPONENTS AND NOT UGV_COMPONENTS STREQUAL "" AND NOT child IN_LIST UGV_COMPONENTS
+       AND NOT "${dir}/${child}" STREQUAL "nodes/common")
       continue()
     endif()
     if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/${child}/CMakeLists.txt)

@@ -22,7 +22,7 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: ugv sim [SCENARIO] [--seed N] [--out DIR] [--json] [--time-limit S] [--quiet]\n"
+    "usage: ugv sim [SCENARIO] [--seed N] [--out DIR] [--json] [--time-limit S] [--reproducible] [--quiet]\n"
     "       ugv sim --campaign random [--runs N] [--seed S] [--jobs J] [--out DIR] [--json]\n"
     "\n"
     "Runs SCENARIO (a file, or a name in the scenarios folder; default thesis-obstacle-1)\n"
@@ -43,6 +43,8 @@ constexpr const char* kUsage =
     "  --out DIR         where the files go\n"
     "  --json            print summary.json on standard output instead of the summary\n"
     "  --time-limit S    stop after S simulated seconds (default: the scenario's)\n"
+    "  --reproducible    slot times from the simulation's clock (all zero) instead of the\n"
+    "                    host's: every file is then byte-identical between runs\n"
     "  --quiet           no progress line\n"
     "\n"
     "Campaign: N random fields (3-8 cylinders of radius 0.1-0.3 m near the legs of a random\n"
@@ -52,7 +54,8 @@ constexpr const char* kUsage =
     "straight legs, and the seeds of the failed runs and of the closest passes; re-run one\n"
     "alone, with all its files, as `ugv sim random:SEED`.\n"
     "\n"
-    "The same scenario and seed give the same run, frame for frame. Scenario names are\n"
+    "The same scenario and seed give the same run, frame for frame (apart from the measured\n"
+    "slot times, which telemetry and the tick logs carry too). Scenario names are\n"
     "looked up in ./scenarios, then in the source tree's scenarios/ (UGV_SCENARIOS\n"
     "overrides both).\n"
     "Exit status: 0 the mission succeeded (every waypoint, no collision), 1 it did not,\n"
@@ -163,6 +166,8 @@ int run(const std::vector<std::string>& args) {
       json = true;
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--reproducible") {
+      options.slot_clock = ugv::hostsim::sim::SimOptions::SlotClock::Virtual;
     } else if (a == "--seed" || a == "--out" || a == "--time-limit" || a == "--campaign" || a == "--runs" ||
                a == "--jobs") {
       if (i + 1 >= args.size()) return ugv::tools::usage_error("sim", a + " needs a value");

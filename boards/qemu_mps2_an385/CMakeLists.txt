@@ -54,17 +54,17 @@ target_link_libraries(demo_notrace PRIVATE ugv_portable)
 target_sources(ugv_board_mps2 PRIVATE slcan.cpp)
 if(TARGET ugv_compass_node)
   ugv_firmware(compass_node SOURCES images/compass_node_main.cpp
-    LIBS ugv_compass_node ugv_nmea ugv_can ugv_runtime STACK 2048)
+    LIBS ugv_compass_node ugv_node_common ugv_nmea ugv_can ugv_runtime STACK 2048)
 endif()
 if(TARGET ugv_gps_lrf_node)
   # Stack: the deepest path (a scan's last line: parser, driver, scan sender,
   # CanTx, SLCAN port, plus an interrupt frame) uses about 700 bytes by
   # -fstack-usage; 1280 keeps the node within its 8 KiB of RAM.
   ugv_firmware(gps_lrf_node SOURCES images/gps_lrf_node_main.cpp
-    LIBS ugv_gps_lrf_node ugv_nmea ugv_scip ugv_can ugv_runtime STACK 1280)
+    LIBS ugv_gps_lrf_node ugv_node_common ugv_nmea ugv_scip ugv_can ugv_runtime STACK 1280)
 endif()
 if(TARGET ugv_master_node)
   ugv_firmware(master_node SOURCES images/master_node_main.cpp
     LIBS ugv_master_node ugv_mapper ugv_ptem ugv_pose_history ugv_guidance ugv_controller ugv_pwm
-         ugv_dead_reckoning ugv_geo ugv_compass_node ugv_nmea ugv_can ugv_runtime STACK 4096)
+         ugv_dead_reckoning ugv_geo ugv_node_common ugv_can ugv_runtime STACK 4096)
 endif()

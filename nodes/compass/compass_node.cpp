@@ -6,9 +6,6 @@
 #include "machines/can/signal_codec.hpp"
 #include "machines/nmea/nmea_parser.hpp"
 
-// The heartbeat machine is shared by both sensor nodes; it is registered here.
-UGV_REGISTER_MACHINE(ugv::nodes::NodeBeat);
-
 namespace ugv::nodes::compass {
 namespace {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "machines/can/can_tx.hpp"
-#include "nodes/compass/node_beat.hpp"
+#include "nodes/common/node_beat.hpp"
 #include "runtime/ring.hpp"
 #include "runtime/scheduler.hpp"
 #include "runtime/text.hpp"

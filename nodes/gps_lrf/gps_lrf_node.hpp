@@ -12,7 +12,7 @@
 
 #include "machines/can/can_tx.hpp"
 #include "machines/scip/scip_driver.hpp"
-#include "nodes/compass/node_beat.hpp"
+#include "nodes/common/node_beat.hpp"
 #include "runtime/ring.hpp"
 #include "runtime/scheduler.hpp"
 #include "runtime/text.hpp"

@@ -9,11 +9,10 @@
 #include "machines/can/signal_codec.hpp"
 #include "machines/pose_history/pose_recorder.hpp"
 #include "machines/ptem/ptem.hpp"
-#include "nodes/compass/node_beat.hpp"
-#include "nodes/master/slot_step.hpp"
+#include "nodes/common/node_beat.hpp"
+#include "nodes/common/slot_step.hpp"
 #include "nodes/master/telemetry.hpp"
 
-UGV_REGISTER_MACHINE(ugv::nodes::SlotStep);
 
 namespace ugv::nodes::master {
 namespace {

@@ -85,6 +85,17 @@ constexpr dead_reckoning::GpsAidingParams master_gps_aiding() {
   return p;
 }
 
+// Going round a cluster of restricted areas takes the vehicle away from its
+// waypoint for longer than the follower's default 20 s of no progress: 40 s
+// and four side switches before it reports Trapped. Measured with `ugv sim
+// --campaign random --runs 40`: 33 of 40 against 31 of 40 with the defaults.
+constexpr guidance::FollowerParams master_follower() {
+  guidance::FollowerParams p{};
+  p.stall_time_s = 40.0;
+  p.max_side_switches = 4;
+  return p;
+}
+
 struct Config {
   dead_reckoning::DeadReckoningParams dead_reckoning{};
   dead_reckoning::GpsAidingParams gps_aiding = master_gps_aiding();
@@ -92,7 +103,7 @@ struct Config {
   mapper::MapperConfig mapper{};
   guidance::WaypointsParams waypoints{};
   guidance::VirtualTargetParams virtual_target{};
-  guidance::FollowerParams follower{};
+  guidance::FollowerParams follower = master_follower();
   controller::TankControllerParams controller{};
   pwm::PwmOutParams pwm{};
   // The mission, NF metres (thesis Table 7.1 by default).

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "tests/support/run_ugv.hpp"
@@ -38,4 +40,22 @@ TEST(SimCli, AnUnfinishedMissionExitsOneAndStillWritesItsFiles) {
   EXPECT_TRUE(std::filesystem::is_regular_file(dir / "summary.json"));
   EXPECT_TRUE(std::filesystem::is_regular_file(dir / "trajectory.svg"));
   std::filesystem::remove_all(dir);
+}
+
+TEST(SimCli, ReproducibleRunsWriteIdenticalFiles) {
+  const auto base = std::filesystem::temp_directory_path() / ("ugv_sim_repro_" + std::to_string(::getpid()));
+  for (const char* run : {"a", "b"}) {
+    const auto r = run_ugv("sim thesis-obstacle-1 --quiet --reproducible --time-limit 8 --out " + (base / run).string());
+    ASSERT_EQ(r.status, 1) << r.output;  // 8 s is not the whole mission
+  }
+  auto read = [](const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  for (const char* file : {"can.log", "master.ticklog", "gps_lrf.ticklog", "compass.ticklog", "trajectory.svg"}) {
+    const std::string a = read(base / "a" / file), b = read(base / "b" / file);
+    EXPECT_FALSE(a.empty()) << file;
+    EXPECT_TRUE(a == b) << file << " differs between two runs";
+  }
+  std::filesystem::remove_all(base);
 }

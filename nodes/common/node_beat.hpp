@@ -11,8 +11,7 @@
 //
 // The first heartbeat carries mode "starting", so the master sees a node that
 // has (re)booted even when the sequence happens to continue where it was.
-// Shared by the compass and gps_lrf nodes (header only; the type is registered
-// once, in nodes/compass/compass_node.cpp).
+// Shared by every node (registered in nodes/common/node_common.cpp).
 #include <cstdint>
 
 #include "machines/can/can_tx.hpp"

@@ -1,0 +1,68 @@
+// Random fields and campaigns: the generator keeps its promises (passages,
+// reachable waypoint circles), a seed is one field, and forked workers give the
+// same results as one process.
+#include "hostsim/sim/campaign.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+using namespace ugv::hostsim;
+
+namespace {
+scenario::Scenario base() {
+  return scenario::load_scenario(std::filesystem::path(UGV_SOURCE_DIR) / "scenarios" / "thesis-obstacle-1.json");
+}
+}  // namespace
+
+TEST(Campaign, RandomFieldsKeepAPassageAndReachableWaypoints) {
+  const scenario::Scenario b = base();
+  for (uint64_t seed = 1; seed <= 200; ++seed) {
+    const scenario::Scenario s = sim::random_scenario(b, seed);
+    ASSERT_GE(s.mission.waypoints.size(), 3u);
+    ASSERT_LE(s.mission.waypoints.size(), 5u);
+    const auto& cyl = s.obstacles.cylinders;
+    EXPECT_GE(cyl.size(), 3u) << seed;
+    EXPECT_LE(cyl.size(), 8u) << seed;
+    for (size_t i = 0; i < cyl.size(); ++i) {
+      EXPECT_GE(cyl[i].radius_m, 0.1);
+      EXPECT_LE(cyl[i].radius_m, 0.3);
+      for (size_t j = 0; j < i; ++j) {
+        const double gap = (cyl[i].centre_m - cyl[j].centre_m).norm() - cyl[i].radius_m - cyl[j].radius_m;
+        EXPECT_GE(gap, b.tank.width_m + 0.2) << "seed " << seed;
+      }
+      for (const auto& w : s.mission.waypoints) {
+        EXPECT_GT(std::hypot(cyl[i].centre_m.x() - w.x_m, cyl[i].centre_m.y() - w.y_m),
+                  cyl[i].radius_m + s.mission.proximity_m)
+            << "seed " << seed;
+      }
+    }
+  }
+  // A seed is one field.
+  const scenario::Scenario a = sim::random_scenario(b, 42), c = sim::random_scenario(b, 42);
+  ASSERT_EQ(a.obstacles.cylinders.size(), c.obstacles.cylinders.size());
+  EXPECT_EQ(a.obstacles.cylinders[0].centre_m, c.obstacles.cylinders[0].centre_m);
+  EXPECT_EQ(a.mission.waypoints.back().x_m, c.mission.waypoints.back().x_m);
+}
+
+TEST(Campaign, WorkerProcessesGiveTheSameRunsAsOne) {
+  const scenario::Scenario b = base();
+  sim::CampaignOptions o;
+  o.runs = 2;
+  o.seed = 100;
+  const sim::CampaignResult one = sim::run_campaign(b, o);
+  o.jobs = 2;
+  const sim::CampaignResult two = sim::run_campaign(b, o);
+  ASSERT_EQ(one.runs.size(), 2u);
+  ASSERT_EQ(two.runs.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(one.runs[i].seed, 100 + i);
+    EXPECT_EQ(two.runs[i].seed, one.runs[i].seed);
+    EXPECT_EQ(two.runs[i].success, one.runs[i].success);
+    EXPECT_EQ(two.runs[i].waypoints_reached, one.runs[i].waypoints_reached);
+    EXPECT_DOUBLE_EQ(two.runs[i].path_ratio, one.runs[i].path_ratio);
+  }
+  EXPECT_EQ(one.collisions, 0);
+  EXPECT_EQ(one.collisions_in_successful, 0);
+}
