@@ -79,3 +79,7 @@ foreach(script IN LISTS extra_test_dirs)
   include(${script})
 endforeach()
 add_dependencies(ugv_tests ugv)
+# The real CAN stack, in a VM (not in the sanitizer build: the VM's program is static).
+if(NOT UGV_SANITIZE AND NOT UGV_FUZZ AND TARGET ugv_board_host)
+  add_subdirectory(vm)
+endif()

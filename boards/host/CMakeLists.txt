@@ -1,4 +1,4 @@
 ugv_component(ugv_board_host
-  SOURCES host_board.cpp
+  SOURCES host_board.cpp serial_port.cpp serial_any_baud.cpp socketcan.cpp
   DEPENDS ugv_runtime
-  TESTS tests/boards/host_board_test.cpp)
+  TESTS tests/boards/host_board_test.cpp tests/boards/serial_port_test.cpp tests/boards/socketcan_test.cpp)
