@@ -31,6 +31,7 @@ CampaignRun run_one(const scenario::Scenario& base, uint64_t seed) {
   SimOptions o;
   o.keep_can_log = false;
   o.keep_laser_hits = false;
+  o.keep_contours = false;
   o.sample_period_s = 1.0;
   const SimResult r = run(s, o);
   CampaignRun c;

@@ -437,25 +437,30 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
   };
   result.final_guidance = master::follower().state_name();
 
-  // The restricted areas of the final map (what guidance steered by).
-  const guidance::ThreatField& field = master::threat_field();
-  double x0 = s.start.x_m, x1 = s.start.x_m, y0 = s.start.y_m, y1 = s.start.y_m;
-  for (const auto& wp : s.mission.waypoints) {
-    x0 = std::min(x0, wp.x_m), x1 = std::max(x1, wp.x_m), y0 = std::min(y0, wp.y_m), y1 = std::max(y1, wp.y_m);
-  }
-  for (const world::Circle& c : s.obstacles.cylinders) {
-    x0 = std::min(x0, c.centre_m.x()), x1 = std::max(x1, c.centre_m.x());
-    y0 = std::min(y0, c.centre_m.y()), y1 = std::max(y1, c.centre_m.y());
-  }
-  const report::Box box{x0 - 2.0, x1 + 2.0, y0 - 2.0, y1 + 2.0};
-  const auto lines = report::contour_lines(
-      [&field](double x, double y) { return field.value(Eigen::Vector2d(x, y)); }, field.restricted_level(), box,
-      0.02);
-  for (const auto& line : lines) {
-    std::vector<std::pair<double, double>> pts;
-    pts.reserve(line.size());
-    for (const report::Point& q : line) pts.emplace_back(q.x_m, q.y_m);
-    result.restricted_contours.push_back(std::move(pts));
+  if (options.keep_contours) {
+    // The restricted areas of the final map (what guidance steered by).
+    const guidance::ThreatField& field = master::threat_field();
+    double x0 = s.start.x_m, x1 = s.start.x_m, y0 = s.start.y_m, y1 = s.start.y_m;
+    for (const auto& wp : s.mission.waypoints) {
+      x0 = std::min(x0, wp.x_m), x1 = std::max(x1, wp.x_m), y0 = std::min(y0, wp.y_m), y1 = std::max(y1, wp.y_m);
+    }
+    for (const world::Circle& c : s.obstacles.cylinders) {
+      x0 = std::min(x0, c.centre_m.x()), x1 = std::max(x1, c.centre_m.x());
+      y0 = std::min(y0, c.centre_m.y()), y1 = std::max(y1, c.centre_m.y());
+    }
+    const report::Box box{x0 - 2.0, x1 + 2.0, y0 - 2.0, y1 + 2.0};
+    // 2 cm cells, coarser on a field so large that they would pass 250 000.
+    const double area = (box.x_max - box.x_min) * (box.y_max - box.y_min);
+    const double cell = std::max(0.02, std::sqrt(area / 250000.0));
+    const auto lines = report::contour_lines(
+        [&field](double x, double y) { return field.value(Eigen::Vector2d(x, y)); }, field.restricted_level(), box,
+        cell);
+    for (const auto& line : lines) {
+      std::vector<std::pair<double, double>> pts;
+      pts.reserve(line.size());
+      for (const report::Point& q : line) pts.emplace_back(q.x_m, q.y_m);
+      result.restricted_contours.push_back(std::move(pts));
+    }
   }
 
   char buf[512];

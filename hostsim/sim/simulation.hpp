@@ -41,6 +41,7 @@ struct SimOptions {
   double sample_period_s = 0.05;         // trajectory and time-series samples
   bool keep_laser_hits = true;
   bool keep_can_log = true;              // every frame on the wire, for can.log
+  bool keep_contours = true;             // restricted areas of the final map, for the plot
   // Called about once a simulated second with (simulated s, time limit s).
   std::function<void(double, double)> progress;
 };

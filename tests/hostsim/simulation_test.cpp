@@ -93,3 +93,13 @@ TEST(Simulation, WritesTheSummaryTheCanLogTheTickLogsAndThePlots) {
   EXPECT_GT(frames.size(), 1000u);
   std::filesystem::remove_all(dir);
 }
+
+TEST(Simulation, AFieldOfHundredsOfMetresStillGetsItsContours) {
+  scenario::Scenario s = load("thesis-obstacle-1");
+  s.mission.waypoints = {{150.0, 0.0}, {150.0, 120.0}};
+  sim::SimOptions o;
+  o.time_limit_s = 1.0;
+  const sim::SimResult r = sim::run(s, o);  // the contour grid is coarsened, not refused
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(r.restricted_contours.empty());  // nothing mapped in one second
+}
