@@ -31,8 +31,9 @@ bool try_send(void*, const can::CanFrame& frame) {
 
 }  // namespace
 
-can::CanPort slcan_port(unsigned uart) {
+can::CanPort slcan_port(unsigned uart, uint32_t baud) {
   g_uart = uart;
+  uart_init(uart, baud, nullptr, nullptr);
   new (&g_tx) rt::Ring<uint8_t, 128>();
   return can::CanPort{nullptr, &try_send};
 }

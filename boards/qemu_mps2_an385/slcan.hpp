@@ -46,8 +46,9 @@ namespace ugv::boards::mps2 {
 // `uart`: try_send() takes a frame only if its whole line fits (so the node's
 // CanTx sees back-pressure as from a busy bus), and slcan_drain() moves at most
 // `max_bytes` of it to the UART per call — about the line rate when called once
-// per tick (115200 baud: 11 bytes per ms).
-can::CanPort slcan_port(unsigned uart);
+// per tick (115200 baud: 11 bytes per ms). Sets the UART up for transmitting at
+// `baud` (a disabled CMSDK UART drops what is written to it).
+can::CanPort slcan_port(unsigned uart, uint32_t baud = 115200);
 void slcan_drain(size_t max_bytes);
 uint32_t slcan_frames_written();
 

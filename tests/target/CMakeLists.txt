@@ -54,3 +54,13 @@ if(TARGET master_node)
     COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DELF=$<TARGET_FILE:master_node> -DNAME=master_node
             -DFLASH_MAX=131072 -DRAM_MAX=32768 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_budget.cmake)
 endif()
+# The node images run: their frames leave as SLCAN lines (wall-clock bounded
+# runs; -icount skips idle time, so a few seconds carry many seconds of ticks).
+foreach(spec IN ITEMS "compass_node;011;501" "gps_lrf_node;012;502" "master_node;010;600;605")
+  list(POP_FRONT spec node)
+  if(TARGET ${node})
+    add_test(NAME target.${node}_sends_frames
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_slcan.sh ${qemu} $<TARGET_FILE:${node}> 5 1 ${spec})
+    set_tests_properties(target.${node}_sends_frames PROPERTIES TIMEOUT 60)
+  endif()
+endforeach()

@@ -22,7 +22,7 @@ char g_report[320];  // one status line
 int main() {
   mps2::init(1000);
   const uint32_t first = mps2::ticks() + 1;
-  compass::start(first, mps2::slcan_port(0));
+  compass::start(first, mps2::slcan_port(0, kSlcanBaud));
   mps2::uart_init(1, kCompassBaud, compass::uart_rx());
   for (uint32_t tick = first;; ++tick) {
     while (static_cast<int32_t>(mps2::ticks() - tick) < 0) mps2::wait_for_interrupt();

@@ -34,7 +34,7 @@ int main() {
   const uint32_t first = mps2::ticks() + 1;
   node::Config config;
   config.lrf_bitrate = {nullptr, [](void*, uint32_t bitrate) { mps2::uart_set_baud(2, bitrate); }};
-  node::start(first, mps2::slcan_port(0), config);
+  node::start(first, mps2::slcan_port(0, kSlcanBaud), config);
   mps2::uart_init(1, kGpsBaud, node::gps_rx());
   mps2::uart_init(2, kLrfPowerOnBaud, node::lrf_rx());
   for (uint32_t tick = first;; ++tick) {

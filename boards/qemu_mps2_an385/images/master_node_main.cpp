@@ -34,7 +34,7 @@ void write_pwm(void*, const ugv::pwm::PwmDuty& duty) { g_duty = duty; }
 // The Config (1.5 KiB) lives on the stack while the node starts only.
 __attribute__((noinline)) void start_node(uint32_t first) {
   const master::Config config{};  // thesis mission, default parameters
-  master::start(first, mps2::slcan_port(0), master::Board{nullptr, &read_encoders, &write_pwm}, config);
+  master::start(first, mps2::slcan_port(0, kSlcanBaud), master::Board{nullptr, &read_encoders, &write_pwm}, config);
 }
 }  // namespace
 
