@@ -22,7 +22,11 @@ add_test(NAME target.runtime_selftest COMMAND ${qemu} $<TARGET_FILE:runtime_self
 set_tests_properties(target.runtime_selftest PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION " 0 failed")
 
 add_test(NAME target.uart_interrupt_rx
-  COMMAND sh -c "(printf 'junk$SET,12\\n$SET,77\\n'; sleep 5) | UGV_QEMU_SERIAL=stdio ${qemu} $<TARGET_FILE:uart_selftest>")
+# QEMU's CMSDK UART drops what arrives before the guest has enabled its
+# receiver, and QEMU may read its input before that (it sometimes takes seconds
+# to start on a loaded host): the two lines come after 3 s, and again every 2 s
+# until the image has taken them and exited (it stops at the second line).
+  COMMAND sh -c "(sleep 3; for i in 1 2 3 4 5 6; do printf 'junk$SET,12\\n$SET,77\\n' || exit 0; sleep 2; done) | UGV_QEMU_SERIAL=stdio ${qemu} $<TARGET_FILE:uart_selftest>")
 set_tests_properties(target.uart_interrupt_rx PROPERTIES TIMEOUT 60)
 
 add_test(NAME target.demo_log_equals_host

@@ -18,7 +18,9 @@ int main() {
   mps2::init(1000);
   mps2::uart_init(0, 115200, g_rx);
   g_parser.set_inbox(&g_rx, 16);
-  const uint32_t deadline = mps2::ticks() + 5000;  // 5 s
+  // 20 s: on a loaded host QEMU may take seconds to pass the first bytes on;
+  // the loop ends as soon as both lines are in.
+  const uint32_t deadline = mps2::ticks() + 20000;
   while (g_parser.lines() < 2 && static_cast<int32_t>(mps2::ticks() - deadline) < 0) {
     g_parser.release(ugv::rt::Release{mps2::ticks(), 1, 0});
     mps2::wait_for_interrupt();
