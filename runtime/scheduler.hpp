@@ -97,6 +97,12 @@ class SchedulerCore {
   uint8_t slot_count() const { return count_; }
   const SlotDecl& slot(uint8_t i) const { return table_[i]; }
   const SlotStats& stats(uint8_t i) const { return runtime_[i].stats; }
+  // Releases over budget, all slots together (what a node's status frame reports).
+  uint32_t total_overruns() const {
+    uint32_t n = 0;
+    for (uint8_t i = 0; i < count_; ++i) n += runtime_[i].stats.overruns;
+    return n;
+  }
   uint32_t next_release(uint8_t i) const { return runtime_[i].next_release; }
   void reset_stats();
 

@@ -378,20 +378,14 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
     o.x_m = c.centre_m.x();
     o.y_m = c.centre_m.y();
     o.r_m = c.radius_m;
-    double best = 1e9;
-    for (uint8_t i = 0; i < tracks.size(); ++i) {
-      const mapper::Track& tr = tracks.track(i);
-      const double d = std::hypot(tr.x_m - o.x_m, tr.y_m - o.y_m);
-      if (tr.confirmed && d < best && d < 1.0) {
-        best = d;
-        o.mapped = true;
-        o.mapped_x_m = tr.x_m;
-        o.mapped_y_m = tr.y_m;
-        o.mapped_r_m = tr.r_m;
-        o.centre_error_m = d;
-        o.radius_error_m = tr.r_m - c.radius_m;
-        o.hits = tr.hits;
-      }
+    if (const mapper::Track* tr = nearest_track(tracks, o.x_m, o.y_m)) {
+      o.mapped = true;
+      o.mapped_x_m = tr->x_m;
+      o.mapped_y_m = tr->y_m;
+      o.mapped_r_m = tr->r_m;
+      o.centre_error_m = std::hypot(tr->x_m - o.x_m, tr->y_m - o.y_m);
+      o.radius_error_m = tr->r_m - c.radius_m;
+      o.hits = tr->hits;
     }
     result.obstacles.push_back(o);
   }

@@ -106,7 +106,7 @@ ByteSink ring_sink(rt::Ring<uint8_t, N>& ring) {
 // Where the driver sets the bit rate of the board's UART to the sensor
 // (receiver and transmitter alike). Called during the driver's release, and
 // never while a command line is still waiting in the transmit ring: the one
-// that follows the call goes out at the new rate.
+// that follows the call goes out at the rate just set.
 struct BitrateSink {
   void* context = nullptr;
   void (*set)(void* context, uint32_t bitrate) = nullptr;

@@ -75,17 +75,11 @@ void on_sentence(void*, const nmea::Event& event) {
   ++g_headings;
 }
 
-uint32_t overruns() {
-  uint32_t n = 0;
-  for (uint8_t i = 0; i < g_scheduler.slot_count(); ++i) n += g_scheduler.stats(i).overruns;
-  return n;
-}
-
 NodeCounters node_counters(void*) {
   NodeCounters c;
   c.input_errors = parser.rejected();
   c.can_tx_dropped = can_tx.frames_dropped();
-  c.slot_overruns = overruns();
+  c.slot_overruns = g_scheduler.total_overruns();
   return c;
 }
 
@@ -130,7 +124,7 @@ Counters counters() {
   c.uart_overflows = g_uart_rx.overflows();
   c.can_sent = can_tx.frames_sent();
   c.can_dropped = can_tx.frames_dropped();
-  c.slot_overruns = overruns();
+  c.slot_overruns = g_scheduler.total_overruns();
   c.heartbeats = beat.beats();
   return c;
 }

@@ -174,17 +174,11 @@ void on_scan(void*, const scip::Scan& scan) {
   }
 }
 
-uint32_t overruns() {
-  uint32_t n = 0;
-  for (uint8_t i = 0; i < g_scheduler.slot_count(); ++i) n += g_scheduler.stats(i).overruns;
-  return n;
-}
-
 NodeCounters node_counters(void*) {
   NodeCounters c;
   c.input_errors = gps.rejected() + lrf.counters().errors();
   c.can_tx_dropped = can_tx.frames_dropped();
-  c.slot_overruns = overruns();
+  c.slot_overruns = g_scheduler.total_overruns();
   return c;
 }
 
@@ -249,7 +243,7 @@ Counters counters() {
   c.lrf_overflows = g_lrf_rx.overflows();
   c.can_sent = can_tx.frames_sent();
   c.can_dropped = can_tx.frames_dropped();
-  c.slot_overruns = overruns();
+  c.slot_overruns = g_scheduler.total_overruns();
   c.heartbeats = beat.beats();
   return c;
 }

@@ -240,19 +240,13 @@ void fan_out_nav(void*, uint32_t tick) {
 }
 
 // ── status ────────────────────────────────────────────────────────────────────
-uint32_t overruns() {
-  uint32_t n = 0;
-  for (uint8_t i = 0; i < g_scheduler.slot_count(); ++i) n += g_scheduler.stats(i).overruns;
-  return n;
-}
-
 NodeCounters node_counters(void*) {
   NodeCounters c;
   c.input_errors = scan_rx.scans_dropped() + g_in.scans_unusable + g_in.compass_malformed +
                    can_rx_m.frames_malformed();
   c.can_tx_dropped = can_tx.frames_dropped();
   c.can_rx_lost = g_rx.overflows();
-  c.slot_overruns = overruns();
+  c.slot_overruns = g_scheduler.total_overruns();
   return c;
 }
 
@@ -395,7 +389,7 @@ Counters counters() {
   c.can_rx_overflows = g_rx.overflows();
   c.can_sent = can_tx.frames_sent();
   c.can_dropped = can_tx.frames_dropped();
-  c.slot_overruns = overruns();
+  c.slot_overruns = g_scheduler.total_overruns();
   c.telemetry_reports = telemetry_m.reports();
   return c;
 }
