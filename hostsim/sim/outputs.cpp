@@ -8,12 +8,18 @@
 
 #include "hostsim/bus/candump.hpp"
 #include "hostsim/report/plots.hpp"
+#include "machines/guidance/follower.hpp"
 #include "runtime/ticklog.hpp"
 
 namespace ugv::hostsim::sim {
 namespace {
 
 constexpr double kRadToDeg = 57.295779513082320876798;
+
+const char* guidance_state_name(int state) {
+  constexpr int n = static_cast<int>(sizeof guidance::Follower::kStateNames / sizeof guidance::Follower::kStateNames[0]);
+  return state >= 0 && state < n ? guidance::Follower::kStateNames[state] : "?";
+}
 
 double deg360(double rad) {
   double d = std::fmod(rad * kRadToDeg, 360.0);
@@ -189,6 +195,21 @@ void write_outputs(const SimResult& r, const scenario::Scenario& s, const std::f
     for (const CanLogLine& l : r.can_log) w.write(l.t_ns, l.frame);
     w.flush();
     if (!f) throw std::runtime_error("cannot write " + (dir / "can.log").string());
+  }
+  {
+    // Every sample of the run, for plotting or analysis elsewhere.
+    std::ofstream f = open(dir / "samples.csv");
+    f << "t_s,x_m,y_m,heading_deg,speed_mps,est_x_m,est_y_m,est_heading_deg,vt_x_m,vt_y_m,"
+         "cmd_heading_deg,cmd_speed_mps,clearance_m,waypoint,guidance\n";
+    char line[320];
+    for (const Sample& sm : r.samples) {
+      std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.2f,%.4f,%.4f,%.4f,%.2f,%.4f,%.4f,%.2f,%.4f,%.4f,%d,%s\n",
+                    sm.t_s, sm.x_m, sm.y_m, deg360(sm.heading_rad), sm.speed_mps, sm.est_x_m, sm.est_y_m,
+                    deg360(sm.est_heading_rad), sm.vt_x_m, sm.vt_y_m, deg360(sm.cmd_heading_rad),
+                    sm.cmd_speed_mps, sm.clearance_m, sm.waypoint_index, guidance_state_name(sm.guidance_mode));
+      f << line;
+    }
+    if (!f) throw std::runtime_error("cannot write " + (dir / "samples.csv").string());
   }
   for (const auto& [node, bytes] : r.ticklogs) {
     const auto p = dir / (node + ".ticklog");

@@ -2,6 +2,8 @@
 // What `ugv sim` (and later `ugv pil`, `ugv plant`) write for a run:
 //   summary.json        the figures of the run (see summary_json)
 //   can.log             every frame on the bus, can-utils candump format
+//   samples.csv         the sampled run: true and estimated pose, VT, command,
+//                       clearance, waypoint index, follower state
 //   <node>.ticklog      each node's binary tick log (ugv log decode FILE)
 //   trajectory.svg      obstacles, restricted areas of the final map, laser hits,
 //                       vehicle and virtual-target paths, waypoints (north up)

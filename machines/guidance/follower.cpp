@@ -24,6 +24,7 @@ void Follower::on_release() {
   sensed_.stalled = stall_ticks_ >= ticks_from_s(params_.stall_time_s, params_.base_tick_s);
   sensed_.can_switch = switches_ < params_.max_side_switches;
   bool fires = false;
+  sweep_known_ = false;
   const State next = predict_next(fires);
   enter(state(), next, fires);
   compute_command(next, r.tick);
@@ -154,14 +155,18 @@ void Follower::enter(State from, State next, bool fires) {
   }
   if (next == State::Pursue || next == State::Stopped || next == State::Trapped) side_ = 0;
   if (next == State::Skirt && side_ == 0) {
-    // The tangent nearer the VT bearing; with no gradient (or an exact tie), the
-    // right-hand pass, so the choice is deterministic.
+    // The side whose sweep turns less from the VT bearing (at the skirting level,
+    // else out of the restricted area); on an exact tie, or with no way open on
+    // either side, the right-hand pass, so the choice is deterministic.
+    int open_right = -1, open_left = -1;
+    const int right = sweep_steps(1, open_right);
+    const int left = sweep_steps(-1, open_left);
+    const int r = right >= 0 ? right : open_right;
+    const int l = left >= 0 ? left : open_left;
     side_ = 1;
-    if (!sensed_.flat) {
-      const Eigen::Vector2d n = sensed_.grad.normalized();
-      const Eigen::Vector2d tangent_right(-n.y(), n.x());  // n turned 90° clockwise
-      if (tangent_right.dot(heading_vector(sensed_.vt_bearing_rad)) < 0.0) side_ = -1;
-    }
+    if (l >= 0 && (r < 0 || l < r)) side_ = -1;
+    sweep_steps_ = side_ > 0 ? r : l;
+    sweep_known_ = true;
   }
 }
 
@@ -211,17 +216,58 @@ void Follower::compute_command(State next, uint32_t tick) {
   command_ = c;
 }
 
-// Along the iso-contour through the vehicle, on the committed side, turned away
-// from (or towards) the restricted area by the clearance error: the heading that
-// converges onto the contour skirt_clearance_m outside the boundary.
-double Follower::skirt_heading() const {
-  if (sensed_.flat) return least_exposure_heading();
-  const Eigen::Vector2d n = sensed_.grad.normalized();  // uphill, towards the restricted area
-  const Eigen::Vector2d tangent = static_cast<double>(side_) * Eigen::Vector2d(-n.y(), n.x());
-  const double error_m = params_.skirt_clearance_m - sensed_.clearance_m;  // > 0: too close
-  const double psi = clamp(std::atan(params_.skirt_gain_per_m * error_m), -params_.skirt_max_correction_rad,
-                           params_.skirt_max_correction_rad);
-  return heading_of(std::cos(psi) * tangent - std::sin(psi) * n);
+// The sweep towards the committed side (see the header): the first heading at
+// the skirting level, else the first out of the restricted area, else the least
+// exposed one.
+double Follower::skirt_heading() {
+  int k = sweep_steps_;
+  if (!sweep_known_) {
+    int open_steps = -1;
+    const int steps = sweep_steps(side_, open_steps);
+    k = steps >= 0 ? steps : open_steps;
+  }
+  sweep_known_ = false;
+  if (k < 0) return least_exposure_heading();
+  return sensed_.vt_bearing_rad + static_cast<double>(side_) * (2.0 * kPi * k / skirt_step_count());
+}
+
+uint8_t Follower::skirt_step_count() const {
+  return params_.skirt_headings < 4 ? 4
+         : params_.skirt_headings > kMaxCandidates ? kMaxCandidates
+                                                   : params_.skirt_headings;
+}
+
+// Bounded: at most skirt_headings rays of skirt_ray_samples values, each ray given
+// up at its first sample in the restricted area.
+int Follower::sweep_steps(int8_t side, int& open_steps) const {
+  open_steps = -1;
+  if (field_ == nullptr) return 0;
+  const double f_r = field_->restricted_level();
+  const double level = params_.skirt_level_fraction * f_r;
+  const uint8_t n = skirt_step_count();
+  for (uint8_t k = 0; k < n; ++k) {
+    const double highest = ray_highest(sensed_.vt_bearing_rad + static_cast<double>(side) * (2.0 * kPi * k / n), f_r);
+    if (!(highest < f_r)) continue;
+    if (open_steps < 0) open_steps = k;
+    if (highest < level) return k;
+  }
+  return -1;
+}
+
+// The highest exposure along the ray of the look-ahead, or the first value at or
+// above `give_up` (NaN counts as above).
+double Follower::ray_highest(double heading_rad, double give_up) const {
+  const Eigen::Vector2d u = heading_vector(heading_rad);
+  const uint8_t n = params_.skirt_ray_samples == 0 ? 1
+                    : params_.skirt_ray_samples > kMaxCourseSamples ? kMaxCourseSamples
+                                                                    : params_.skirt_ray_samples;
+  double highest = 0.0;
+  for (uint8_t i = 1; i <= n; ++i) {
+    const double f = field_->value(sensed_.p_nf_m + (params_.lookahead_m * i / n) * u);
+    if (!(f < give_up)) return std::isnan(f) ? give_up : f;
+    if (f > highest) highest = f;
+  }
+  return highest;
 }
 
 // Candidate headings evenly spaced, starting at the VT bearing; each scored by the

@@ -9,11 +9,19 @@
 //       (at a saddle or a peak, where ∇f gives no direction, steer the candidate
 //       heading of least exposure);
 //   (2) the direct course to the VT, sampled up to the look-ahead, enters a
-//       restricted area: Skirt, follow the iso-contour (⊥ ∇f) on the side nearer
-//       the VT bearing, chosen when skirting begins and kept until the course is
-//       clear again (a side chosen afresh every release flips at every tie, which
-//       is the classic oscillation between two obstacles), holding a clearance
-//       outside the restricted boundary;
+//       restricted area: Skirt, go round the area that blocks it on one side,
+//       chosen when skirting begins and kept until the course is clear again (a
+//       side chosen afresh every release flips at every tie, which is the
+//       classic oscillation between two obstacles). Each release sweeps headings
+//       from the VT bearing towards that side, in steps of 2π/skirt_headings,
+//       and steers the first whose ray (the look-ahead,
+//       skirt_ray_samples points) stays below skirt_level_fraction · f_r, a
+//       little outside the boundary;
+//       failing that, the first that stays out of the restricted area. The side
+//       is the one whose sweep turns less from the VT bearing. Following the
+//       iso-contour through the vehicle (⊥ ∇f) instead goes round whichever area
+//       dominates the field where the vehicle is: between two areas, with the VT
+//       behind the second, that is the first one, and the vehicle circles it;
 //   (3) otherwise Pursue: steer the bearing to the VT.
 // Speed: cruise, times a factor falling from 1 (restricted boundary at least
 // slow_clearance_m away) to min_speed_fraction (on the boundary), times a factor
@@ -83,9 +91,9 @@ struct FollowerParams {
   double lookahead_m = 1.0;         // the direct course is checked this far (at most to the VT)
   uint8_t course_samples = 10;      // points along it (≤ kMaxCourseSamples): 0.1 m apart
   double clear_level_fraction = 0.1;  // Skirt → Pursue only when the course stays below this · f_r
-  double skirt_clearance_m = 0.15;    // held outside the restricted boundary while skirting
-  double skirt_gain_per_m = 4.0;      // heading correction per metre of clearance error
-  double skirt_max_correction_rad = 1.0;
+  uint8_t skirt_headings = 32;         // (≤ kMaxCandidates) swept while skirting: 11.25° apart
+  uint8_t skirt_ray_samples = 5;       // (≤ kMaxCourseSamples) along each swept ray: 0.2 m apart
+  double skirt_level_fraction = 0.3;   // a skirting ray stays below this · f_r (~0.1 m outside)
   uint8_t candidate_headings = 16;     // (≤ kMaxCandidates) when ∇f gives no direction
   double flat_gradient_per_m = 1e-3;   // |∇f| < this · f: no direction (saddle, peak)
   double stall_time_s = 20.0;          // no progress for this long: a local minimum
@@ -185,7 +193,12 @@ class Follower final : public rt::PolledMachine<Follower, FollowerState> {
   State predict_next(bool& fires);
   void enter(State from, State next, bool fires);
   void compute_command(State next, uint32_t tick);
-  double skirt_heading() const;
+  double skirt_heading();
+  // Steps of the sweep towards `side` to the first ray below the skirting level
+  // (−1: none); to the first out of the restricted area in `open_steps` (−1: none).
+  int sweep_steps(int8_t side, int& open_steps) const;
+  double ray_highest(double heading_rad, double give_up) const;
+  uint8_t skirt_step_count() const;
   double least_exposure_heading() const;
   double cruise_factor() const;
   PlanKey plan_key() const;
@@ -201,6 +214,8 @@ class Follower final : public rt::PolledMachine<Follower, FollowerState> {
   GuidanceCommand command_{};
   State predicted_ = State::Hold;
   int8_t side_ = 0;
+  int sweep_steps_ = -1;       // of the side chosen in this release's enter(), or −1
+  bool sweep_known_ = false;
   // Progress towards the current waypoint.
   PlanKey progress_key_{};
   bool have_best_ = false;

@@ -160,14 +160,15 @@ UGV_TEST(GuidanceFollower, AtASaddleTakesTheLeastExposedHeadingNearestTheVt) {
   UGV_EXPECT_NEAR(std::fabs(s.heading()), kPi, 1e-9);
 }
 
-// An obstacle just east of the course north: the tangent nearer the VT bearing is
-// the western one (side −1); mirrored, the eastern one (side +1).
-//   μ = (1.3, ±0.2), d = |μ| = 1.31529; clearance (d² − ρ²)/(2d) = 0.54540 m;
-//   error 0.15 − 0.5454 → atan(4 · −0.3954) = −1.0069, limited to −1 rad;
-//   h = cos(1)·t + sin(1)·n̂ with n̂ = μ/d, t = side·(−n̂y, n̂x)
-//     = 0.5403·(0.15206, −0.98837) + 0.8415·(0.98837, 0.15206) = (0.91387, −0.40606)
-//   heading atan2(−0.40606, 0.91387) = −0.41815 rad.
-UGV_TEST(GuidanceFollower, SkirtsOnTheSideNearerTheVtBearing) {
+// An obstacle just west of the course north, μ = (1.3, −0.2): the sweep to the
+// east (side +1) finds a way sooner than the sweep to the west; mirrored, the
+// other way round. The skirting level 0.3·f_r is crossed at
+//   ρ' = sqrt(2σ² ln(1/(2πσ²·0.3 f_r))) = 0.59114 m.
+// Rays of 1 m (samples 0.1 … 1.0 m), in steps of 11.25°:
+//   11.25°: the sample at 1.0 m, (0.98079, 0.19509), lies 0.508 m from μ < ρ';
+//   22.5°:  the ray's line passes |μ × u| = 1.3·0.38268 + 0.2·0.92388 = 0.682 m from μ > ρ';
+//   to the west the first is 45° (μ is 0.2 m on that side).
+UGV_TEST(GuidanceFollower, SkirtsOnTheSideWhoseSweepTurnsLess) {
   for (int mirror = -1; mirror <= 1; mirror += 2) {
     Rig r;
     r.field.add(Eigen::Vector2d(1.3, -0.2 * mirror), kSigma);
@@ -175,8 +176,7 @@ UGV_TEST(GuidanceFollower, SkirtsOnTheSideNearerTheVtBearing) {
     r.step();
     UGV_EXPECT_TRUE(r.f.state() == FollowerState::Skirt);  // start_blocked
     UGV_EXPECT_EQ(r.f.skirt_side(), mirror);
-    UGV_EXPECT_NEAR(r.heading(), 0.41815 * mirror, 1e-4);
-    UGV_EXPECT_NEAR(r.f.clearance_m(), 0.54540, 1e-4);
+    UGV_EXPECT_NEAR(r.heading(), 2.0 * kPi / 16.0 * mirror, 1e-12);
   }
 }
 
@@ -364,8 +364,9 @@ struct CountingField final : guidance::ThreatField {
 UGV_TEST(GuidanceFollower, MapQueriesPerReleaseAreBounded) {
   // Approaching two merged obstacles along their axis, then at their saddle,
   // where ∇f has no direction and every candidate heading is sampled. Bound:
-  // 1 + course_samples values and one gradient to sense, candidate_headings × 3
-  // values to choose.
+  // 1 + course_samples values and one gradient to sense; on entering Skirt both
+  // sweeps, each at most skirt_headings rays of skirt_ray_samples values; with no
+  // open ray, candidate_headings × 3 values to choose.
   Rig r;
   r.field.add(Eigen::Vector2d(0.8, 0.3), kSigma);
   r.field.add(Eigen::Vector2d(0.8, -0.3), kSigma);
@@ -381,7 +382,7 @@ UGV_TEST(GuidanceFollower, MapQueriesPerReleaseAreBounded) {
     UGV_EXPECT_TRUE(counting.gradients <= 1);
     worst = counting.values > worst ? counting.values : worst;
   }
-  UGV_EXPECT_TRUE(worst <= 1 + 10 + 16 * 3);
+  UGV_EXPECT_TRUE(worst <= 1 + 10 + 2 * 32 * 5 + 16 * 3);
   UGV_EXPECT_TRUE(worst > 1 + 10);  // the candidates were needed somewhere
 }
 

@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+
+#include "hostsim/sim/outputs.hpp"
+#include "hostsim/sim/simulation.hpp"
 
 using namespace ugv::hostsim;
 
@@ -65,4 +69,27 @@ TEST(Campaign, WorkerProcessesGiveTheSameRunsAsOne) {
   }
   EXPECT_EQ(one.collisions, 0);
   EXPECT_EQ(one.collisions_in_successful, 0);
+}
+
+TEST(Campaign, AVtBehindOneAreaWithAnotherBesideTheVehicleIsReached) {
+  // random:16: after waypoint 1 the leg runs through one obstacle's restricted
+  // area while a second area lies beside the vehicle, nearer than the first and
+  // dominating ∇f there. Skirting along the iso-contour through the vehicle went
+  // round the second area, back and forth with pursuit, until the follower
+  // reported a trap (1 of 5 waypoints, time limit); the sweep goes round the
+  // area that blocks the course.
+  const scenario::Scenario s = sim::random_scenario(base(), 16);
+  sim::SimOptions o;
+  o.keep_can_log = false;
+  o.keep_laser_hits = false;
+  o.keep_contours = false;
+  const sim::SimResult r = sim::run(s, o);
+  std::printf("%s", sim::human_summary(r).c_str());
+  EXPECT_TRUE(r.success) << r.outcome << ", follower " << r.final_guidance;
+  EXPECT_FALSE(r.collision);
+  for (const auto& [name, value] : r.counters) {
+    if (name == "follower.traps") {
+      EXPECT_EQ(value, 0u);
+    }
+  }
 }
