@@ -19,12 +19,14 @@ void VirtualTarget::on_release() {
 
   reached_ = false;
   leash_bound_ = false;
+  hidden_ = hidden();
   if (state() == State::Moving && pose_ok_ && mission_active_) {
     move(vehicle_nf_m_, static_cast<double>(r.period_ticks) * params_.base_tick_s);
   }
   reached_ = state() == State::Moving && mission_active_ && status_.p_nf_m == target_nf_m_;
   target_changed_ = waypoints_ != nullptr && (waypoints_->generation != waited_generation_ ||
                                               waypoints_->index != waited_index_);
+  hidden_ = hidden();
   slack_ = pose_ok_ &&
            (status_.p_nf_m - vehicle_nf_m_).norm() <= params_.leash_m - params_.leash_hysteresis_m;
 }
@@ -47,7 +49,7 @@ void VirtualTarget::move(const Eigen::Vector2d& vehicle_nf_m, double dt_s) {
   double allowed_m = 0.0;
   if (c < 0.0) allowed_m = -b + std::sqrt(b * b - c);  // b² − c > 0 when c < 0
   const double want_m = step_m < remaining_m ? step_m : remaining_m;
-  if (allowed_m < want_m) {
+  if (allowed_m < want_m && !hidden_) {
     leash_bound_ = true;
     if (allowed_m > 0.0) q += allowed_m * u;
     return;
@@ -57,6 +59,18 @@ void VirtualTarget::move(const Eigen::Vector2d& vehicle_nf_m, double dt_s) {
   } else {
     q += want_m * u;
   }
+}
+
+// Bounded: at most kMaxSightSamples map values.
+bool VirtualTarget::hidden() const {
+  if (field_ == nullptr || !pose_ok_) return false;
+  const Eigen::Vector2d d = status_.p_nf_m - vehicle_nf_m_;
+  const double n_wanted = std::ceil(d.norm() / 0.1);
+  const uint8_t n = n_wanted < 1.0 ? 1 : n_wanted > kMaxSightSamples ? kMaxSightSamples : static_cast<uint8_t>(n_wanted);
+  for (uint8_t i = 1; i <= n; ++i) {
+    if (field_->restricted(vehicle_nf_m_ + (static_cast<double>(i) / n) * d)) return true;
+  }
+  return false;
 }
 
 void VirtualTarget::start_at_vehicle() {

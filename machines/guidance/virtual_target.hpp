@@ -26,9 +26,18 @@
 // the current waypoint, so after a waypoint was reached early (the vehicle got
 // into its circle first) it cuts across to the next one instead of finishing the
 // old leg. Without a fresh pose it holds still: the leash cannot be checked.
+//
+// The leash does not hold a target the vehicle cannot see: one inside a
+// restricted area of the map (when the target is given the map), or behind one,
+// the straight line to it crossing an area. Such a target cannot be reached
+// straight, the follower skirts with the course to the target blocked on every
+// side, and the vehicle circles (round a cluster of areas with the target in a
+// pocket inside it, for ever). The target runs on along the leg at its speed
+// until the vehicle sees it again, or parks on the waypoint.
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "machines/guidance/threat_field.hpp"
 #include "machines/guidance/types.hpp"
 #include "runtime/machine.hpp"
 #include "runtime/rate_transition.hpp"
@@ -51,14 +60,18 @@ class VirtualTarget final : public rt::PolledMachine<VirtualTarget, VtState> {
   static constexpr const char* kName = "guidance.virtual_target";
   static constexpr const char* kStateNames[] = {"Idle", "Moving", "Waiting", "Leashed", "Done"};
   static const rt::Rule<VirtualTarget, State> kTable[8];
+  // The line of sight is sampled every 0.1 m, at most this many points.
+  static constexpr uint8_t kMaxSightSamples = 32;
 
   explicit VirtualTarget(const VirtualTargetParams& params = VirtualTargetParams{},
                          const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::Idle), params_(params) {}
 
-  void connect(const WaypointStatus* waypoints, rt::RateTransition<Pose>* pose) {
+  void connect(const WaypointStatus* waypoints, rt::RateTransition<Pose>* pose,
+               const ThreatField* field = nullptr) {
     waypoints_ = waypoints;
     pose_in_ = pose;
+    field_ = field;
   }
 
   const VtStatus& status() const { return status_; }
@@ -73,7 +86,7 @@ class VirtualTarget final : public rt::PolledMachine<VirtualTarget, VtState> {
   bool reached() { return reached_; }
   bool leash_bound() { return leash_bound_; }
   bool target_changed() { return target_changed_; }
-  bool slack() { return slack_ || mission_done_; }
+  bool slack() { return slack_ || mission_done_ || hidden_; }
   void start_at_vehicle();
   void park_on_last();
   void wait_here();
@@ -81,10 +94,12 @@ class VirtualTarget final : public rt::PolledMachine<VirtualTarget, VtState> {
   void hold_at_leash();
   void publish(State next);
   void move(const Eigen::Vector2d& vehicle_nf_m, double dt_s);
+  bool hidden() const;
 
   VirtualTargetParams params_;
   const WaypointStatus* waypoints_ = nullptr;
   rt::RateTransition<Pose>* pose_in_ = nullptr;
+  const ThreatField* field_ = nullptr;
   Eigen::Vector2d vehicle_nf_m_{0.0, 0.0};
   Eigen::Vector2d target_nf_m_{0.0, 0.0};  // the waypoint being run to
   uint16_t waited_generation_ = 0;         // which waypoint a Waiting target sits on
@@ -97,6 +112,7 @@ class VirtualTarget final : public rt::PolledMachine<VirtualTarget, VtState> {
   bool leash_bound_ = false;
   bool target_changed_ = false;
   bool slack_ = false;
+  bool hidden_ = false;  // the line from the vehicle to the target crosses a restricted area
   VtStatus status_{};
 };
 

@@ -348,7 +348,7 @@ void start(uint32_t first_tick, can::CanPort port, const Board& board, const Con
   mapper_m.connect(&rt_scan);
   wps.connect(&rt_pose_nav);
   wps.load(config.mission, config.mission_count);
-  vt.connect(&wps.status(), &rt_pose_nav);
+  vt.connect(&wps.status(), &rt_pose_nav, &mapper_m.ptem());
   follower_m.connect(&rt_pose_nav, &wps.status(), &vt.status(), &mapper_m.ptem(), &rt_command);
 
   beat.configure(first_tick, 10, NodeBeat::Hooks{nullptr, &node_counters, &node_mode});

@@ -1,6 +1,7 @@
 #include "machines/guidance/virtual_target.hpp"
 
 #include "machines/guidance/waypoints.hpp"
+#include "tests/guidance/gaussian_field.hpp"
 #include "tests/portable/ugv_test.hpp"
 
 using namespace ugv;
@@ -124,6 +125,38 @@ UGV_TEST(GuidanceVirtualTarget, NeverRunsMoreThanTheLeashAhead) {
   const double dx = r.vt.position().x() - 1.0;
   UGV_EXPECT_NEAR(dx * dx + 1.0, 1.5 * 1.5, 1e-9);  // on the leash circle, on the leg
   UGV_EXPECT_NEAR(r.vt.position().y(), 0.0, 1e-12);
+}
+
+UGV_TEST(GuidanceVirtualTarget, IsNotHeldByTheLeashWhereTheVehicleCannotSeeIt) {
+  // An obstacle across the leg at x = 2: its restricted area spans 2 ± 0.5434 m
+  // (ρ of σ = 0.15 at f_r = 0.01). The vehicle stands still at the origin. The VT
+  // runs 0.03 m per release; at 1.47 m (release 49) it is inside the area, and
+  // from there on behind it, so the leash (1.5 m) no longer holds it: it runs on
+  // to the waypoint at 5 m (release 167) and waits there.
+  Rig r;
+  guidance::test::GaussianField field{guidance::test::kFr};
+  field.add(Eigen::Vector2d(2.0, 0.0), guidance::test::kSigma);
+  r.vt.connect(&r.wp.status(), &r.pose, &field);
+  const Eigen::Vector2d far[1] = {{5.0, 0.0}};
+  UGV_ASSERT_TRUE(r.wp.load(far, 1));
+  r.steps(46);  // the first release starts it at the vehicle: 45 moves
+  UGV_EXPECT_TRUE(r.vt.state() == VtState::Moving);
+  UGV_EXPECT_NEAR(r.vt.position().x(), 1.35, 1e-9);
+  r.steps(6);  // where the leash would hold it at 1.5 m, it is inside the area
+  UGV_EXPECT_TRUE(r.vt.state() == VtState::Moving);
+  UGV_EXPECT_NEAR(r.vt.position().x(), 1.53, 1e-9);
+  r.steps(120);
+  UGV_EXPECT_TRUE(r.vt.state() == VtState::Waiting);
+  UGV_EXPECT_NEAR(r.vt.position().x(), 5.0, 1e-12);
+
+  // The same leg seen from beside the area: the leash holds the target.
+  Rig beside;
+  beside.vt.connect(&beside.wp.status(), &beside.pose, &field);
+  beside.vehicle = Eigen::Vector2d(2.0, 1.0);
+  UGV_ASSERT_TRUE(beside.wp.load(far, 1));
+  beside.steps(100);
+  UGV_EXPECT_TRUE(beside.vt.state() == VtState::Leashed);
+  UGV_EXPECT_NEAR((beside.vt.position() - beside.vehicle).norm(), 1.5, 1e-9);
 }
 
 UGV_TEST(GuidanceVirtualTarget, DoneOnTheLastWaypointAndRestartsOnANewList) {
