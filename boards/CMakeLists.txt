@@ -1,3 +1,4 @@
+add_subdirectory(pil)
 if(UGV_TARGET STREQUAL "host")
   add_subdirectory(host)
   add_subdirectory(sim)

@@ -68,3 +68,23 @@ if(TARGET ugv_master_node)
     LIBS ugv_master_node ugv_mapper ugv_ptem ugv_pose_history ugv_guidance ugv_controller ugv_pwm
          ugv_dead_reckoning ugv_geo ugv_node_common ugv_can ugv_runtime STACK 4096)
 endif()
+
+# Processor-in-the-loop images: the same nodes with their serial ports and CAN
+# controller routed through the PIL link on UART0 to the host simulation (`ugv pil`).
+add_library(ugv_board_mps2_pil STATIC pil_board.cpp)
+target_link_libraries(ugv_board_mps2_pil PUBLIC ugv_board_mps2 ugv_pil_link ugv_can ugv_runtime PRIVATE ugv_warnings)
+target_compile_options(ugv_board_mps2_pil PRIVATE -fno-exceptions -fno-rtti)
+if(TARGET ugv_compass_node)
+  ugv_firmware(compass_node_pil SOURCES images/compass_node_pil_main.cpp
+    LIBS ugv_board_mps2_pil ugv_compass_node ugv_node_common ugv_nmea ugv_can ugv_pil_link ugv_runtime STACK 2048)
+endif()
+if(TARGET ugv_gps_lrf_node)
+  ugv_firmware(gps_lrf_node_pil SOURCES images/gps_lrf_node_pil_main.cpp
+    LIBS ugv_board_mps2_pil ugv_gps_lrf_node ugv_node_common ugv_nmea ugv_scip ugv_can ugv_pil_link ugv_runtime
+    STACK 1536)
+endif()
+if(TARGET ugv_master_node)
+  ugv_firmware(master_node_pil SOURCES images/master_node_pil_main.cpp
+    LIBS ugv_board_mps2_pil ugv_master_node ugv_mapper ugv_ptem ugv_pose_history ugv_guidance ugv_controller
+         ugv_pwm ugv_dead_reckoning ugv_geo ugv_node_common ugv_can ugv_pil_link ugv_runtime STACK 4096)
+endif()

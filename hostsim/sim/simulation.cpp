@@ -10,6 +10,7 @@
 #include "hostsim/report/contour.hpp"
 #include "hostsim/scenario/scenario_world.hpp"
 #include "hostsim/sensors/uart.hpp"
+#include "hostsim/sim/node_set.hpp"
 #include "nodes/compass/compass_node.hpp"
 #include "nodes/gps_lrf/gps_lrf_node.hpp"
 #include "nodes/master/master_node.hpp"
@@ -30,7 +31,7 @@ constexpr uint32_t kMasterFirstTick = 1;
 constexpr uint32_t kCompassFirstTick = 7'919;
 constexpr uint32_t kGpsLrfFirstTick = 4'294'667u;  // its µs clock wraps 300 s into the run
 
-// The pieces of the loop that the nodes' C-style callbacks reach.
+// The pieces of the loop that the nodes' boards reach.
 struct Loop {
   scenario::ScenarioWorld* world = nullptr;
   sensors::UartTx* lrf_command_line = nullptr;
@@ -40,19 +41,19 @@ struct Loop {
 };
 Loop g_loop;
 
-void set_lrf_bitrate(void*, uint32_t bitrate) {
+void set_lrf_bitrate(uint32_t bitrate) {
   g_loop.lrf_uart_baud = bitrate;
   g_loop.lrf_command_line->set_baud(bitrate);
 }
 
-dead_reckoning::EncoderCounts read_encoders(void*) {
+dead_reckoning::EncoderCounts read_encoders() {
   dead_reckoning::EncoderCounts c;
   c.left = g_loop.world->world.tank().encoder_left();
   c.right = g_loop.world->world.tank().encoder_right();
   return c;
 }
 
-void write_pwm(void*, const pwm::PwmDuty& d) {
+void write_pwm(const pwm::PwmDuty& d) {
   world::PwmDuties w;
   w.right_forward = d.duty[pwm::kRightForward];
   w.right_back = d.duty[pwm::kRightBack];
@@ -61,12 +62,7 @@ void write_pwm(void*, const pwm::PwmDuty& d) {
   g_loop.world->world.set_duties(w);
 }
 
-template <class Ring>
-uint64_t push_bytes(Ring& ring, const std::vector<uint8_t>& bytes) {
-  uint64_t lost = 0;
-  for (uint8_t b : bytes) lost += ring.push(b) ? 0 : 1;
-  return lost;
-}
+}  // namespace
 
 master::Config master_config(const scenario::Scenario& s) {
   master::Config c;
@@ -126,17 +122,18 @@ master::Config master_config(const scenario::Scenario& s) {
   return c;
 }
 
+namespace {
+
 void append(void* context, const uint8_t* data, size_t size) {
   auto* out = static_cast<std::vector<uint8_t>*>(context);
   out->insert(out->end(), data, data + size);
 }
 
 // The nearest confirmed track to (x, y) within 1 m, or null.
-const mapper::Track* nearest_track(const mapper::TrackTable& tracks, double x, double y) {
-  const mapper::Track* best = nullptr;
+const TrackView* nearest_track(const std::vector<TrackView>& tracks, double x, double y) {
+  const TrackView* best = nullptr;
   double best_d = 1.0;
-  for (uint8_t i = 0; i < tracks.size(); ++i) {
-    const mapper::Track& t = tracks.track(i);
+  for (const TrackView& t : tracks) {
     const double d = std::hypot(t.x_m - x, t.y_m - y);
     if (t.confirmed && d < best_d) {
       best_d = d;
@@ -157,6 +154,11 @@ double heading_of(double rad) { return std::remainder(rad, 2.0 * 3.1415926535897
 }  // namespace
 
 SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) {
+  const std::unique_ptr<NodeSet> nodes = host_node_set();
+  return run(scenario_in, options, *nodes);
+}
+
+SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, NodeSet& nodes) {
   scenario::Scenario s = scenario_in;
   if (options.seed) s.seed = *options.seed;
   if (options.time_limit_s) s.time_limit_s = *options.time_limit_s;
@@ -184,11 +186,11 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
 
   bus::BusParams bp;
   bus::CanBus can_bus(bp);
-  const int master_node = can_bus.attach("master", [](const can::CanFrame& f, int64_t t_ns) {
+  const int master_node = can_bus.attach("master", [&nodes](const can::CanFrame& f, int64_t t_ns) {
     can::CanFrame rx = f;
     // The master's clock: its tick count times 1 ms, from its boot.
     rx.time_us = static_cast<uint32_t>((t_ns / 1000) + int64_t{kMasterFirstTick} * kTickUs);
-    master::can_rx().push(rx);
+    nodes.master_can_rx(rx);
   });
   const int compass_node = can_bus.attach("compass", [](const can::CanFrame&, int64_t) {});
   const int gps_lrf_node = can_bus.attach("gps_lrf", [](const can::CanFrame&, int64_t) {});
@@ -202,24 +204,31 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
   compass_log.clear();
   gps_lrf_log.clear();
 
-  compass::Config cc;
-  cc.variation_deg = s.compass.variation_deg;
-  rt::install_ticklog(&compass_log);
-  compass::start(kCompassFirstTick, can_bus.port(compass_node), cc);
-  gps_lrf::Config gc;
-  gc.lrf_bitrate = scip::BitrateSink{nullptr, &set_lrf_bitrate};
-  rt::install_ticklog(&gps_lrf_log);
-  gps_lrf::start(kGpsLrfFirstTick, can_bus.port(gps_lrf_node), gc);
-  rt::install_ticklog(&master_log);
-  master::start(kMasterFirstTick, can_bus.port(master_node), master::Board{nullptr, &read_encoders, &write_pwm},
-                master_config(s));
+  NodeSetup setup;
+  setup.compass.variation_deg = s.compass.variation_deg;
+  setup.master = master_config(s);
+  setup.compass_first_tick = kCompassFirstTick;
+  setup.gps_lrf_first_tick = kGpsLrfFirstTick;
+  setup.master_first_tick = kMasterFirstTick;
+  setup.bus = &can_bus;
+  setup.compass_node = compass_node;
+  setup.gps_lrf_node = gps_lrf_node;
+  setup.master_node = master_node;
+  setup.lrf_bitrate = &set_lrf_bitrate;
+  setup.read_encoders = &read_encoders;
+  setup.write_pwm = &write_pwm;
+  setup.compass_log = &compass_log;
+  setup.gps_lrf_log = &gps_lrf_log;
+  setup.master_log = &master_log;
+  nodes.start(setup);
 
   const uint64_t limit_ticks = static_cast<uint64_t>(std::llround(s.time_limit_s * 1000.0));
   const uint64_t sample_every = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(options.sample_period_s * 1000.0)));
   std::vector<uint8_t> bytes;
   std::vector<uint32_t> bauds;
+  std::vector<uint8_t> lrf_bytes;
+  std::string cmd;
   uint64_t lrf_lost = 0, gps_lost = 0, compass_lost = 0;
-  uint32_t mapped_seen = 0;
   int last_index = 0;
   bool done = false;
   double prev_x = s.start.x_m, prev_y = s.start.y_m;
@@ -230,35 +239,31 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
     // 1. sensor lines
     bytes.clear();
     w.compass.poll(t, bytes);
-    compass_lost += push_bytes(compass::uart_rx(), bytes);
+    compass_lost += nodes.compass_rx(bytes);
     bytes.clear();
     w.gps.poll(t, bytes);
-    gps_lost += push_bytes(gps_lrf::gps_rx(), bytes);
+    gps_lost += nodes.gps_rx(bytes);
     bytes.clear();
     bauds.clear();
     w.lrf.poll(t, bytes, bauds);
+    lrf_bytes.clear();
     for (size_t i = 0; i < bytes.size(); ++i) {
       // A byte sent at another rate than the UART's is a framing error, not data.
       if (bauds[i] != g_loop.lrf_uart_baud) {
         ++g_loop.lrf_framing_errors;
         continue;
       }
-      lrf_lost += gps_lrf::lrf_rx().push(bytes[i]) ? 0 : 1;
+      lrf_bytes.push_back(bytes[i]);
     }
+    lrf_lost += nodes.lrf_rx(lrf_bytes);
     // 2. the bus
     can_bus.advance_to(t);
     // 3. the nodes
-    rt::install_ticklog(&compass_log);
-    const uint32_t ct = kCompassFirstTick + static_cast<uint32_t>(k);
-    compass::run_tick(ct, ct);
-    rt::install_ticklog(&gps_lrf_log);
-    const uint32_t gt = kGpsLrfFirstTick + static_cast<uint32_t>(k);
-    gps_lrf::run_tick(gt, gt);
+    const bool sample_now = k % sample_every == 0;
+    cmd.clear();
+    nodes.run_tick(k, sample_now, options.keep_laser_hits, cmd, result.laser_hits);
     {
       // The node's commands leave at its UART's rate.
-      std::string cmd;
-      uint8_t b;
-      while (gps_lrf::lrf_tx().pop(b)) cmd.push_back(static_cast<char>(b));
       if (!cmd.empty()) lrf_command_line.send(cmd, t);
       bytes.clear();
       bauds.clear();
@@ -273,9 +278,6 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
       }
       if (!got.empty()) w.lrf.receive(got, t + kTickNs);
     }
-    rt::install_ticklog(&master_log);
-    const uint32_t mt = kMasterFirstTick + static_cast<uint32_t>(k);
-    master::run_tick(mt, mt);
     // 4. the world
     w.world.step();
     virtual_clock.advance();
@@ -284,21 +286,15 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
     result.path_length_m += std::hypot(p.x_m - prev_x, p.y_m - prev_y);
     prev_x = p.x_m;
     prev_y = p.y_m;
-    const guidance::WaypointStatus& ws = master::waypoints().status();
-    const bool finished = master::waypoints().state() == guidance::WaypointsState::Done;
-    while (last_index < ws.index || (finished && last_index < ws.count)) {
+    const MasterTick mtick = nodes.master_tick();
+    const bool finished = mtick.waypoints_done;
+    while (last_index < mtick.waypoint_index || (finished && last_index < result.waypoint_count)) {
       const auto& wp = s.mission.waypoints[static_cast<size_t>(last_index)];
       result.waypoints_reached.push_back({last_index, wp.x_m, wp.y_m, (k + 1) * 1e-3});
       ++last_index;
     }
-    if (options.keep_laser_hits && master::mapper().stats().scans_mapped != mapped_seen) {
-      mapped_seen = master::mapper().stats().scans_mapped;
-      const mapper::ScanPoints& pts = master::mapper().last_points();
-      for (uint16_t i = 0; i < pts.count; ++i) {
-        if (pts.is_valid(i)) result.laser_hits.emplace_back(pts.x_m[i], pts.y_m[i]);
-      }
-    }
-    if (k % sample_every == 0) {
+    if (sample_now) {
+      const MasterProbe probe = nodes.probe();
       Sample sm{};
       sm.t_s = (k + 1) * 1e-3;
       const world::VehicleState vs = w.world.state_at(w.world.time_ns());
@@ -306,25 +302,24 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
       sm.y_m = p.y_m;
       sm.heading_rad = heading_of(p.heading_rad);
       sm.speed_mps = vs.speed_mps;
-      const dead_reckoning::Pose& est = master::dead_reckoning().pose();
-      sm.est_x_m = est.x_m;
-      sm.est_y_m = est.y_m;
-      sm.est_heading_rad = est.heading_rad;
-      sm.vt_x_m = master::virtual_target().position().x();
-      sm.vt_y_m = master::virtual_target().position().y();
-      sm.cmd_heading_rad = master::follower().command().heading_rad;
-      sm.cmd_speed_mps = master::follower().command().speed_mps;
+      sm.est_x_m = probe.est_x_m;
+      sm.est_y_m = probe.est_y_m;
+      sm.est_heading_rad = probe.est_heading_rad;
+      sm.vt_x_m = probe.vt_x_m;
+      sm.vt_y_m = probe.vt_y_m;
+      sm.cmd_heading_rad = probe.cmd_heading_rad;
+      sm.cmd_speed_mps = probe.cmd_speed_mps;
       sm.clearance_m = w.world.clearance_m();
-      sm.waypoint_index = ws.index;
-      sm.guidance_mode = static_cast<int>(master::follower().state());
+      sm.waypoint_index = mtick.waypoint_index;
+      sm.guidance_mode = probe.follower_state;
       result.samples.push_back(sm);
       for (size_t i = 0; i < s.obstacles.cylinders.size(); ++i) {
         const world::Circle& c = s.obstacles.cylinders[i];
         const double range = std::hypot(c.centre_m.x() - p.x_m, c.centre_m.y() - p.y_m);
-        const mapper::Track* t = nearest_track(master::mapper().tracks(), c.centre_m.x(), c.centre_m.y());
+        const TrackView* t = nearest_track(probe.tracks, c.centre_m.x(), c.centre_m.y());
         if (t == nullptr || range < 0.5 || range > 3.5) continue;
         const auto truth = in_body(c.centre_m.x(), c.centre_m.y(), p.x_m, p.y_m, p.heading_rad);
-        const auto mapped = in_body(t->x_m, t->y_m, est.x_m, est.y_m, est.heading_rad);
+        const auto mapped = in_body(t->x_m, t->y_m, probe.est_x_m, probe.est_y_m, probe.est_heading_rad);
         const double e = std::hypot(mapped.first - truth.first, mapped.second - truth.second);
         relative[i].relative_error_mean_m += e;
         relative[i].relative_error_max_m = std::max(relative[i].relative_error_max_m, e);
@@ -336,7 +331,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
       result.collision_t_s = (k + 1) * 1e-3;
       done = true;
     }
-    if (finished && master::controller().state() == controller::TankControllerState::Stopped &&
+    if (finished && mtick.controller_stopped &&
         std::abs(w.world.state_at(w.world.time_ns()).speed_mps) < 1e-3) {
       done = true;
     }
@@ -369,8 +364,9 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
   result.success = all_reached && !result.collision;
   result.outcome = result.collision ? "collision" : (all_reached ? "mission complete" : "time limit");
 
+  const NodeFinal fin = nodes.finish();
   // Obstacles: the nearest confirmed track to each true cylinder.
-  const mapper::TrackTable& tracks = master::mapper().tracks();
+  const std::vector<TrackView>& tracks = fin.tracks;
   for (size_t ci = 0; ci < s.obstacles.cylinders.size(); ++ci) {
     const world::Circle& c = s.obstacles.cylinders[ci];
     ObstacleResult o = relative[ci];
@@ -378,7 +374,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
     o.x_m = c.centre_m.x();
     o.y_m = c.centre_m.y();
     o.r_m = c.radius_m;
-    if (const mapper::Track* tr = nearest_track(tracks, o.x_m, o.y_m)) {
+    if (const TrackView* tr = nearest_track(tracks, o.x_m, o.y_m)) {
       o.mapped = true;
       o.mapped_x_m = tr->x_m;
       o.mapped_y_m = tr->y_m;
@@ -395,27 +391,24 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
   result.bus_frames = can_bus.frames();
   result.bus_stats = can_bus.format_stats();
 
-  auto add_slots = [&result](const char* node, const rt::SchedulerCore& sch) {
-    for (uint8_t i = 0; i < sch.slot_count(); ++i) {
-      const rt::SlotStats& st = sch.stats(i);
-      SlotResult r;
-      r.node = node;
-      r.slot = sch.slot(i).name;
-      r.period_ticks = sch.slot(i).period_ticks;
-      r.runs = st.runs;
-      r.max_us = st.max_us;
-      r.mean_us = st.runs == 0 ? 0.0 : static_cast<double>(st.total_us) / st.runs;
-      r.overruns = st.overruns;
-      r.slips = st.slips;
-      result.slots.push_back(r);
-    }
-  };
-  add_slots("compass", compass::scheduler());
-  add_slots("gps_lrf", gps_lrf::scheduler());
-  add_slots("master", master::scheduler());
+  for (const SlotFigures& st : fin.slots) {
+    SlotResult r;
+    r.node = st.node;
+    r.slot = st.slot;
+    r.period_ticks = st.period_ticks;
+    r.runs = st.runs;
+    r.max_us = st.max_us;
+    r.mean_us = st.runs == 0 ? 0.0 : static_cast<double>(st.total_us) / st.runs;
+    r.overruns = st.overruns;
+    r.slips = st.slips;
+    result.slots.push_back(r);
+  }
 
-  const master::Counters mc = master::counters();
-  const gps_lrf::Counters gc2 = gps_lrf::counters();
+  const master::Counters& mc = fin.master;
+  struct {
+    uint32_t scans_sent, scans_refused, nmea_rejected, scip_errors, can_dropped;
+  } gc2{fin.gps_lrf_scans_sent, fin.gps_lrf_scans_refused, fin.gps_lrf_nmea_rejected, fin.gps_lrf_scip_errors,
+        fin.gps_lrf_can_dropped};
   result.counters = {
       {"master.scans_received", mc.scans_received},     {"master.scans_dropped", mc.scans_dropped},
       {"master.scans_unusable", mc.scans_unusable},     {"master.scans_mapped", mc.scans_mapped},
@@ -426,14 +419,13 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
       {"gps_lrf.can_dropped", gc2.can_dropped},         {"lrf.scans_sent", w.lrf.scans_sent()},
       {"lrf.scans_skipped", w.lrf.scans_skipped()},     {"lrf.framing_errors", g_loop.lrf_framing_errors},
       {"uart.bytes_lost", lrf_lost + gps_lost + compass_lost},
-      {"follower.traps", master::follower().traps()},
-      {"follower.side_switches", master::follower().side_switches()},
+      {"follower.traps", fin.follower_traps},
+      {"follower.side_switches", fin.follower_side_switches},
   };
-  result.final_guidance = master::follower().state_name();
+  result.final_guidance = fin.follower_state;
 
   if (options.keep_contours) {
     // The restricted areas of the final map (what guidance steered by).
-    const guidance::ThreatField& field = master::threat_field();
     double x0 = s.start.x_m, x1 = s.start.x_m, y0 = s.start.y_m, y1 = s.start.y_m;
     for (const auto& wp : s.mission.waypoints) {
       x0 = std::min(x0, wp.x_m), x1 = std::max(x1, wp.x_m), y0 = std::min(y0, wp.y_m), y1 = std::max(y1, wp.y_m);
@@ -446,9 +438,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
     // 2 cm cells, coarser on a field so large that they would pass 250 000.
     const double area = (box.x_max - box.x_min) * (box.y_max - box.y_min);
     const double cell = std::max(0.02, std::sqrt(area / 250000.0));
-    const auto lines = report::contour_lines(
-        [&field](double x, double y) { return field.value(Eigen::Vector2d(x, y)); }, field.restricted_level(), box,
-        cell);
+    const auto lines = report::contour_lines(fin.threat, fin.restricted_level, box, cell);
     for (const auto& line : lines) {
       std::vector<std::pair<double, double>> pts;
       pts.reserve(line.size());
@@ -457,16 +447,9 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
     }
   }
 
-  char buf[512];
-  rt::Text out(buf, sizeof buf);
-  master::format_status(out);
-  result.master_status = out.c_str();
-  rt::Text out2(buf, sizeof buf);
-  compass::format_status(out2);
-  result.compass_status = out2.c_str();
-  rt::Text out3(buf, sizeof buf);
-  gps_lrf::format_status(out3);
-  result.gps_lrf_status = out3.c_str();
+  result.master_status = fin.master_status;
+  result.compass_status = fin.compass_status;
+  result.gps_lrf_status = fin.gps_lrf_status;
 
   auto serialise = [&result](const char* name, const rt::TickLogBase& log, const rt::SchedulerCore& sch) {
     std::vector<uint8_t> data;

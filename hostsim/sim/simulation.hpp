@@ -27,6 +27,7 @@
 
 #include "hostsim/scenario/scenario.hpp"
 #include "machines/can/can_frame.hpp"
+#include "nodes/master/master_node.hpp"
 
 namespace ugv::hostsim::sim {
 
@@ -126,6 +127,17 @@ struct SimResult {
   std::string bus_stats;
 };
 
+class NodeSet;
+
+// The loop with the nodes linked into this process (`ugv sim`).
 SimResult run(const scenario::Scenario& scenario, const SimOptions& options = SimOptions{});
+// The same loop with another form of the nodes (hostsim/pil: firmware images on
+// emulated Cortex-M3s).
+SimResult run(const scenario::Scenario& scenario, const SimOptions& options, NodeSet& nodes);
+
+// The master's configuration for a scenario: the vehicle's calibration, the LRF's
+// mount, the site's origin, the mission and any prefed obstacles. Throws
+// std::runtime_error for a mission or prefed map larger than the master holds.
+nodes::master::Config master_config(const scenario::Scenario& scenario);
 
 }  // namespace ugv::hostsim::sim

@@ -68,3 +68,35 @@ foreach(spec IN ITEMS "compass_node;011;501" "gps_lrf_node;012;502" "master_node
     set_tests_properties(target.${node}_sends_frames PROPERTIES TIMEOUT 60)
   endif()
 endforeach()
+
+# Processor in the loop (the host build's tools/ugv and unit tests drive these images).
+foreach(spec IN ITEMS "compass_node_pil;32768;8192" "gps_lrf_node_pil;32768;8192" "master_node_pil;131072;32768")
+  list(POP_FRONT spec node flash ram)
+  if(TARGET ${node})
+    add_test(NAME target.${node}_budget
+      COMMAND ${CMAKE_COMMAND} -DSIZE=${CMAKE_SIZE} -DELF=$<TARGET_FILE:${node}> -DNAME=${node}
+              -DFLASH_MAX=${flash} -DRAM_MAX=${ram} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_budget.cmake)
+  endif()
+endforeach()
+if(TARGET compass_node_pil AND TARGET gps_lrf_node_pil AND TARGET master_node_pil)
+  set(pil_images ${CMAKE_BINARY_DIR}/boards/qemu_mps2_an385)
+  # The compass image in lockstep against the host-linked node (tests/pil/qemu_compass_test.cpp).
+  add_test(NAME target.pil_compass_lockstep
+    COMMAND ${CMAKE_COMMAND} -E env UGV_PIL_IMAGES=${pil_images}
+            ${UGV_HOST_BUILD_DIR}/tests/ugv_tests --gtest_filter=PilQemu.*)
+  set_tests_properties(target.pil_compass_lockstep PROPERTIES TIMEOUT 120 FAIL_REGULAR_EXPRESSION "SKIPPED")
+  # thesis-obstacle-1 processor in the loop against ugv sim, same seed. A full
+  # mission takes ~23 wall seconds per simulated second on this 2-core machine
+  # (the link moves one byte per QEMU main-loop turn); the suite runs its first
+  # UGV_PIL_TEST_SECONDS, `ugv pil thesis-obstacle-1` the whole mission.
+  set(UGV_PIL_TEST_SECONDS 2 CACHE STRING "simulated seconds of the PIL comparison in the suite (0: the whole mission)")
+  set(pil_limit "")
+  if(UGV_PIL_TEST_SECONDS GREATER 0)
+    set(pil_limit -DTIME_LIMIT=${UGV_PIL_TEST_SECONDS})
+  endif()
+  add_test(NAME target.pil_thesis_obstacle_1_matches_sim
+    COMMAND ${CMAKE_COMMAND} -DUGV=${UGV_HOST_BUILD_DIR}/tools/ugv -DIMAGES=${pil_images}
+            -DOUT=${CMAKE_BINARY_DIR}/pil-compare -DSCENARIO=thesis-obstacle-1 ${pil_limit}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_pil_sim.cmake)
+  set_tests_properties(target.pil_thesis_obstacle_1_matches_sim PROPERTIES TIMEOUT 3600)
+endif()

@@ -1,0 +1,86 @@
+#pragma once
+// MasterParam ↔ master::Config, shared by the master's PIL image (which sets)
+// and the host (which reads the scenario's Config).
+#include "boards/pil/pil_params.hpp"
+#include "nodes/master/master_node.hpp"
+
+namespace ugv::boards::pil {
+
+// The double field of `id` (at `index` for the per-waypoint and per-obstacle
+// ones), or null for an integer field, an unknown id or an index out of range.
+inline double* master_double(nodes::master::Config& c, MasterParam id, uint8_t index) {
+  const bool wp = index < guidance::Waypoints::kCapacity;
+  const bool ob = index < nodes::master::kMaxPrefed;
+  switch (id) {
+    case MasterParam::LeftCountsPerM: return &c.dead_reckoning.left_counts_per_m;
+    case MasterParam::RightCountsPerM: return &c.dead_reckoning.right_counts_per_m;
+    case MasterParam::DeadReckoningTrackWidthM: return &c.dead_reckoning.track_width_m;
+    case MasterParam::WheelRadiusM: return &c.controller.wheel_radius_m;
+    case MasterParam::ControllerTrackWidthM: return &c.controller.track_width_m;
+    case MasterParam::OmegaMaxRadps: return &c.controller.omega_max_radps;
+    case MasterParam::MaxSpeedMps: return &c.controller.max_speed_mps;
+    case MasterParam::PwmOmegaMaxRadps: return &c.pwm.omega_max_radps;
+    case MasterParam::LrfMountForwardM: return &c.mapper.transform.mount_x_fwd_m;
+    case MasterParam::VehicleHalfWidthM: return &c.mapper.vehicle_half_width_m;
+    case MasterParam::RestrictedLevel: return &c.mapper.restricted_level;
+    case MasterParam::OriginLatDeg: return &c.gps.origin_lat_deg;
+    case MasterParam::OriginLonDeg: return &c.gps.origin_lon_deg;
+    case MasterParam::MissionXM: return wp ? &c.mission[index].x() : nullptr;
+    case MasterParam::MissionYM: return wp ? &c.mission[index].y() : nullptr;
+    case MasterParam::ProximityM: return &c.waypoints.proximity_m;
+    case MasterParam::VtProximityM: return &c.follower.vt_proximity_m;
+    case MasterParam::StartXM: return &c.start_x_m;
+    case MasterParam::StartYM: return &c.start_y_m;
+    case MasterParam::StartHeadingRad: return &c.start_heading_rad;
+    case MasterParam::PrefedXM: return ob ? &c.prefed[index].x_m : nullptr;
+    case MasterParam::PrefedYM: return ob ? &c.prefed[index].y_m : nullptr;
+    case MasterParam::PrefedRadiusM: return ob ? &c.prefed[index].radius_m : nullptr;
+    default: return nullptr;
+  }
+}
+
+// False for an unknown id, an index out of range or a count too large.
+inline bool set_master_param(nodes::master::Config& c, MasterParam id, uint8_t index, double value) {
+  if (double* f = master_double(c, id, index)) {
+    *f = value;
+    return true;
+  }
+  switch (id) {
+    case MasterParam::OriginGiven: c.gps.origin_given = value != 0.0; return true;
+    case MasterParam::UsePrefed: c.use_prefed = value != 0.0; return true;
+    case MasterParam::MissionCount:
+      if (!(value >= 0.0 && value <= guidance::Waypoints::kCapacity)) return false;
+      c.mission_count = static_cast<uint8_t>(value);
+      return true;
+    case MasterParam::PrefedCount:
+      if (!(value >= 0.0 && value <= nodes::master::kMaxPrefed)) return false;
+      c.prefed_count = static_cast<uint8_t>(value);
+      return true;
+    default: return false;
+  }
+}
+
+inline double get_master_param(nodes::master::Config& c, MasterParam id, uint8_t index) {
+  if (double* f = master_double(c, id, index)) return *f;
+  switch (id) {
+    case MasterParam::OriginGiven: return c.gps.origin_given ? 1.0 : 0.0;
+    case MasterParam::UsePrefed: return c.use_prefed ? 1.0 : 0.0;
+    case MasterParam::MissionCount: return c.mission_count;
+    case MasterParam::PrefedCount: return c.prefed_count;
+    default: return 0.0;
+  }
+}
+
+// How many indices `id` has in `c` (1 for a scalar).
+inline uint8_t master_param_indices(const nodes::master::Config& c, MasterParam id) {
+  switch (id) {
+    case MasterParam::MissionXM:
+    case MasterParam::MissionYM: return c.mission_count;
+    case MasterParam::PrefedXM:
+    case MasterParam::PrefedYM:
+    case MasterParam::PrefedRadiusM: return c.prefed_count;
+    default: return 1;
+  }
+}
+
+}  // namespace ugv::boards::pil
