@@ -14,7 +14,7 @@
 #include "hostsim/sensors/nmea_format.hpp"
 #include "nodes/compass/compass_node.hpp"
 
-namespace link = ugv::boards::pil;
+namespace plink = ugv::boards::pil;
 namespace hp = ugv::hostsim::pil;
 namespace compass = ugv::nodes::compass;
 
@@ -39,9 +39,9 @@ std::vector<std::string> bytes_per_tick(uint32_t ticks) {
   std::string line;
   for (uint32_t t = 0; t < ticks; t += 100) {
     const double heading = 10.0 + 0.37 * t / 100.0;
-    std::string s = ugv::hostsim::sensors::sentence("HEHDT," + ugv::hostsim::sensors::fixed(heading, 1) + ",T");
+    std::string s = ugv::hostsim::sensors::nmea::sentence("HEHDT," + ugv::hostsim::sensors::nmea::fixed(heading, 1) + ",T");
     if (t == 500) s[8] ^= 0x01;  // checksum no longer matches
-    if (t == 700) s = ugv::hostsim::sensors::sentence("HCHDG,45.0,,,3.5,E");
+    if (t == 700) s = ugv::hostsim::sensors::nmea::sentence("HCHDG,45.0,,,3.5,E");
     line += s;
   }
   size_t pos = 0;
@@ -90,30 +90,32 @@ TEST(PilQemu, CompassImageInLockstepSendsTheHostNodesFrames) {
   // The board's timer agrees with a loop of known length (resolution 40 instructions).
   EXPECT_NEAR(node.hello().clock_ratio(), 1.0, 60.0 / node.hello().loop_instructions);
 
-  link::Writer p(link::ToNode::Param);
-  p.u8(static_cast<uint8_t>(link::CompassParam::VariationDeg)).u8(0).f64(kVariation);
+  plink::Writer p(plink::ToNode::Param);
+  p.u8(static_cast<uint8_t>(plink::CompassParam::VariationDeg)).u8(0).f64(kVariation);
   node.send(p);
-  link::Writer start(link::ToNode::Start);
+  plink::Writer start(plink::ToNode::Start);
   start.u32(kFirst);
   node.send(start);
   node.flush();
-  node.collect_until(link::ToHost::Started);
+  node.collect_until(plink::ToHost::Started);
 
   std::vector<TickFrame> got;
+  constexpr uint16_t kCompassStatusId = 0x501;
+  uint32_t status_overruns = 0;
   for (uint32_t k = 0; k < kTicks; ++k) {
     if (!input[k].empty()) {
-      link::Writer b(link::ToNode::Bytes);
-      b.u8(static_cast<uint8_t>(link::Port::Compass))
+      plink::Writer b(plink::ToNode::Bytes);
+      b.u8(static_cast<uint8_t>(plink::Port::Compass))
           .bytes(reinterpret_cast<const uint8_t*>(input[k].data()), input[k].size());
       node.send(b);
     }
-    link::Writer t(link::ToNode::Tick);
+    plink::Writer t(plink::ToNode::Tick);
     t.u32(kFirst + k).u8(3).u8(0);
     node.send(t);
     node.flush();
-    for (const hp::Frame& f : node.collect_until(link::ToHost::TickDone)) {
-      if (!f.is(link::ToHost::CanTx)) continue;
-      link::Reader r = f.reader();
+    for (const hp::Frame& f : node.collect_until(plink::ToHost::TickDone)) {
+      if (!f.is(plink::ToHost::CanTx)) continue;
+      plink::Reader r = f.reader();
       TickFrame tf{kFirst + k, r.u16(), {}};
       const uint8_t dlc = r.u8();
       for (uint8_t i = 0; i < dlc; ++i) tf.data.push_back(r.u8());
@@ -122,29 +124,50 @@ TEST(PilQemu, CompassImageInLockstepSendsTheHostNodesFrames) {
   }
   ASSERT_FALSE(expected.empty());
   EXPECT_GE(expected.size(), 15u + 14u);  // headings, heartbeats, status frames
-  EXPECT_EQ(got, expected);
+  EXPECT_EQ(got.size(), expected.size());
+  for (size_t i = 0; i < got.size() && i < expected.size(); ++i) {
+    EXPECT_EQ(got[i].tick, expected[i].tick) << "frame " << i;
+    EXPECT_EQ(got[i].id, expected[i].id) << "frame " << i;
+    if (got[i].id == kCompassStatusId && got[i].data.size() == 8 && expected[i].data.size() == 8) {
+      // slot_overruns (bytes 6-7) is what the target measured against the slot
+      // budgets; the host run's clock is another. The other counters agree.
+      EXPECT_TRUE(std::equal(got[i].data.begin(), got[i].data.begin() + 6, expected[i].data.begin())) << "frame " << i;
+      status_overruns = static_cast<uint32_t>(got[i].data[6] | (got[i].data[7] << 8));
+    } else {
+      EXPECT_EQ(got[i].data, expected[i].data) << "frame " << i << " id " << got[i].id;
+    }
+  }
 
-  link::Writer rep(link::ToNode::Report);
+  plink::Writer rep(plink::ToNode::Report);
   node.send(rep);
   node.flush();
   int slots = 0;
+  uint32_t target_overruns = 0;
   std::string status;
   uint32_t link_dropped = 1;
-  for (const hp::Frame& f : node.collect_until(link::ToHost::ReportDone)) {
-    link::Reader r = f.reader();
-    if (f.is(link::ToHost::SlotStats)) {
+  for (const hp::Frame& f : node.collect_until(plink::ToHost::ReportDone)) {
+    plink::Reader r = f.reader();
+    if (f.is(plink::ToHost::SlotStats)) {
       const uint8_t slot = r.u8();
       const uint32_t runs = r.u32();
-      if (slot == 0) EXPECT_EQ(runs, kTicks);  // the uart slot runs every tick
+      r.u32();  // min
+      r.u32();  // max
+      r.u64();  // total
+      target_overruns += r.u32();
+      if (slot == 0) {
+        EXPECT_EQ(runs, kTicks);  // the uart slot runs every tick
+      }
       ++slots;
-    } else if (f.is(link::ToHost::Text)) {
+    } else if (f.is(plink::ToHost::Text)) {
       status.append(f.payload.begin(), f.payload.end());
-    } else if (f.is(link::ToHost::ReportDone)) {
+    } else if (f.is(plink::ToHost::ReportDone)) {
       link_dropped = r.u32();
       EXPECT_EQ(r.u32(), 0u);  // no sequence gaps
     }
   }
   EXPECT_EQ(slots, compass::scheduler().slot_count());
+  // The last status frame (1 s before the end) counted at most what the report does.
+  EXPECT_LE(status_overruns, target_overruns);
   EXPECT_EQ(link_dropped, 0u);
   EXPECT_EQ(node.link_stats().dropped(), 0u);
   EXPECT_EQ(node.link_stats().seq_gaps, 0u);
