@@ -71,25 +71,31 @@ TEST(Campaign, WorkerProcessesGiveTheSameRunsAsOne) {
   EXPECT_EQ(one.collisions_in_successful, 0);
 }
 
-TEST(Campaign, AVtBehindOneAreaWithAnotherBesideTheVehicleIsReached) {
+TEST(Campaign, FieldsWhereTheFollowerCircledAreCompleted) {
   // random:16: after waypoint 1 the leg runs through one obstacle's restricted
   // area while a second area lies beside the vehicle, nearer than the first and
   // dominating ∇f there. Skirting along the iso-contour through the vehicle went
   // round the second area, back and forth with pursuit, until the follower
   // reported a trap (1 of 5 waypoints, time limit); the sweep goes round the
   // area that blocks the course.
-  const scenario::Scenario s = sim::random_scenario(base(), 16);
-  sim::SimOptions o;
-  o.keep_can_log = false;
-  o.keep_laser_hits = false;
-  o.keep_contours = false;
-  const sim::SimResult r = sim::run(s, o);
-  std::printf("%s", sim::human_summary(r).c_str());
-  EXPECT_TRUE(r.success) << r.outcome << ", follower " << r.final_guidance;
-  EXPECT_FALSE(r.collision);
-  for (const auto& [name, value] : r.counters) {
-    if (name == "follower.traps") {
-      EXPECT_EQ(value, 0u);
+  // random:12: four merged areas with the leg through a pocket among them; the
+  // leash held the virtual target in the pocket and the vehicle circled the
+  // cluster until the time limit (1 of 3 waypoints). A target the vehicle cannot
+  // see is no longer held.
+  for (const uint64_t seed : {16u, 12u}) {
+    const scenario::Scenario s = sim::random_scenario(base(), seed);
+    sim::SimOptions o;
+    o.keep_can_log = false;
+    o.keep_laser_hits = false;
+    o.keep_contours = false;
+    const sim::SimResult r = sim::run(s, o);
+    std::printf("%s", sim::human_summary(r).c_str());
+    EXPECT_TRUE(r.success) << s.name << ": " << r.outcome << ", follower " << r.final_guidance;
+    EXPECT_FALSE(r.collision) << s.name;
+    for (const auto& [name, value] : r.counters) {
+      if (name == "follower.traps") {
+        EXPECT_EQ(value, 0u) << s.name;
+      }
     }
   }
 }
