@@ -54,10 +54,25 @@ void TrackTable::observe(Track& t, const Observation& o) {
   t.y_m = static_cast<float>(t.y_m + kc * (o.y_m - t.y_m));
   t.var_centre_m2 =
       static_cast<float>((1.0 - kc) * t.var_centre_m2 + config_.process_var_centre_m2);
-  const double kr = t.var_radius_m2 / (t.var_radius_m2 + o.var_radius_m2);
-  t.r_m = static_cast<float>(t.r_m + kr * (o.r_m - t.r_m));
-  t.var_radius_m2 =
-      static_cast<float>((1.0 - kr) * t.var_radius_m2 + config_.process_var_radius_m2);
+  const double innovation_m = static_cast<double>(o.r_m) - t.r_m;
+  const double innovation_var = static_cast<double>(t.var_radius_m2) + o.var_radius_m2;
+  const double gate = config_.radius_gate_sigma;
+  if (t.confirmed && innovation_m * innovation_m > gate * gate * innovation_var) {
+    ++stats_.radius_outliers;
+    if (t.radius_outliers < UINT8_MAX) ++t.radius_outliers;
+    if (t.radius_outliers >= config_.radius_outliers_to_reset) {
+      t.r_m = o.r_m;
+      t.var_radius_m2 = o.var_radius_m2;
+      t.radius_outliers = 0;
+      ++stats_.radius_resets;
+    }
+  } else {
+    t.radius_outliers = 0;
+    const double kr = t.var_radius_m2 / innovation_var;
+    t.r_m = static_cast<float>(t.r_m + kr * innovation_m);
+    t.var_radius_m2 =
+        static_cast<float>((1.0 - kr) * t.var_radius_m2 + config_.process_var_radius_m2);
+  }
   t.confidence = static_cast<float>(t.confidence + config_.hit_gain * (1.0 - t.confidence));
   if (t.hits < UINT16_MAX) ++t.hits;
   t.misses = 0;
@@ -96,6 +111,7 @@ uint8_t TrackTable::new_track(const Observation& o) {
   next_id_ = static_cast<uint16_t>(next_id_ == UINT16_MAX ? 1u : next_id_ + 1u);
   t.hits = 1;
   t.misses = 0;
+  t.radius_outliers = 0;
   t.confirmed = config_.confirm_hits <= 1;
   t.wall = o.wall;
   ++stats_.created;
@@ -121,12 +137,20 @@ void TrackTable::merge_close() {
       }
       // Information-weighted, as if b's estimate were one more observation of a.
       const double kc = ta.var_centre_m2 / (ta.var_centre_m2 + tb.var_centre_m2);
-      const double kr = ta.var_radius_m2 / (ta.var_radius_m2 + tb.var_radius_m2);
       ta.x_m = static_cast<float>(ta.x_m + kc * dx);
       ta.y_m = static_cast<float>(ta.y_m + kc * dy);
       ta.var_centre_m2 = static_cast<float>((1.0 - kc) * ta.var_centre_m2);
-      ta.r_m = static_cast<float>(ta.r_m + kr * (static_cast<double>(tb.r_m) - ta.r_m));
-      ta.var_radius_m2 = static_cast<float>((1.0 - kr) * ta.var_radius_m2);
+      // Radii that fail the gate are not averaged: the one of more hits stands.
+      const double dr = static_cast<double>(tb.r_m) - ta.r_m;
+      const double s_r = static_cast<double>(ta.var_radius_m2) + tb.var_radius_m2;
+      if (dr * dr <= config_.radius_gate_sigma * config_.radius_gate_sigma * s_r) {
+        const double kr = ta.var_radius_m2 / s_r;
+        ta.r_m = static_cast<float>(ta.r_m + kr * dr);
+        ta.var_radius_m2 = static_cast<float>((1.0 - kr) * ta.var_radius_m2);
+      } else if (tb.hits > ta.hits) {
+        ta.r_m = tb.r_m;
+        ta.var_radius_m2 = tb.var_radius_m2;
+      }
       if (tb.confidence > ta.confidence) {
         ta.confidence = tb.confidence;
         ta.id = tb.id;  // the more trusted identity survives

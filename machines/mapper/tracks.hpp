@@ -16,12 +16,22 @@
 // leaves the local map. A track is confirmed (goes into the PTEM) once it has
 // confirm_hits hits, and stays so until forgotten.
 //
+// The radius is gated: once a track is confirmed, an observed radius more than
+// radius_gate_sigma standard deviations of the innovation (track and
+// observation variance) from the track's is an outlier — a fit of a few points
+// at an edge or a grazing angle can claim a small variance for a radius a
+// quarter of the true one, and one such fit at a Kalman gain of 0.55 halved a
+// 0.127 m post in simulation. The outlier still counts as a hit (centre and
+// confidence are updated); its radius is not taken. After
+// radius_outliers_to_reset outliers in a row the track's radius is the latest
+// observation's: an estimate that persistent evidence contradicts was wrong.
+//
 // The table is bounded (kCapacity). When it is full, a fresh observation replaces
 // the least confident track (ties: the least recently seen), and the eviction
 // is counted: a fresh obstacle in front of the vehicle matters more than the
 // weakest remembered one.
 //
-// RAM: 36 bytes per track, 1152 bytes for 32.
+// RAM: 40 bytes per track, 1280 bytes for 32.
 #include <cstdint>
 
 #include "machines/mapper/clusters.hpp"
@@ -43,6 +53,8 @@ struct TrackConfig {
   double fov_range_margin_m = 0.1;   // the near side must be this far inside max range
   double process_var_centre_m2 = 1e-6;   // (1 mm)^2 per scan
   double process_var_radius_m2 = 1e-6;
+  double radius_gate_sigma = 4.0;
+  uint8_t radius_outliers_to_reset = 10;
   uint16_t max_range_mm = 3800;
 };
 
@@ -57,6 +69,7 @@ struct Track {
   uint16_t id;
   uint16_t hits;
   uint16_t misses;  // consecutive scans in view without a hit
+  uint8_t radius_outliers;  // consecutive observations whose radius failed the gate
   bool confirmed;
   bool wall;
 };
@@ -70,6 +83,8 @@ struct TrackStats {
   uint32_t merged = 0;
   uint32_t evicted = 0;    // replaced because the table was full
   uint32_t occluded = 0;   // in view but hidden: not faded
+  uint32_t radius_outliers = 0;  // observed radii refused by the gate
+  uint32_t radius_resets = 0;    // tracks whose radius was replaced after outliers in a row
 };
 
 class TrackTable {

@@ -182,3 +182,39 @@ TEST(Tracks, AFullTableEvictsTheLeastConfident) {
   EXPECT_TRUE(has_fresh);
   EXPECT_FALSE(has_20);
 }
+
+TEST(Tracks, AnOutlyingRadiusIsRefusedUntilItPersists) {
+  TrackTable t;
+  ScanWorld w;
+  w.cylinders = {{2.0, 0.5, 0.127}};
+  scan_from(0, 0, w);
+  // Twenty fits of r = 0.127 ± 1 cm: confirmed, radius variance ~1e-4/20.
+  for (int k = 0; k < 20; ++k) {
+    const Observation o = obs(2.0, 0.5, 0.127);
+    t.update(&o, 1, g_scan, g_points);
+  }
+  ASSERT_EQ(t.size(), 1);
+  ASSERT_TRUE(t.track(0).confirmed);
+  const double var = t.track(0).var_radius_m2;
+  // A fit claiming r = 0.028 with σ = 4.3 mm (what a few points at an edge gave
+  // in simulation): innovation 0.099 m against 4·sqrt(var + 1.8e−5) ≈ 0.019 m.
+  const Observation edge = make_observation(2.0, 0.5, 0.028, 1e-4, 1.83e-5, false);
+  t.update(&edge, 1, g_scan, g_points);
+  EXPECT_NEAR(t.track(0).r_m, 0.127, 1e-6);
+  EXPECT_EQ(t.stats().radius_outliers, 1u);
+  EXPECT_EQ(t.track(0).hits, 21);  // still a hit
+  // Without the gate the Kalman gain var/(var + 1.83e−5) would have pulled it.
+  EXPECT_GT(var / (var + 1.83e-5) * (0.127 - 0.028), 0.01);
+  // A consistent fit in between resets the run of outliers.
+  const Observation good = obs(2.0, 0.5, 0.127);
+  t.update(&good, 1, g_scan, g_points);
+  EXPECT_EQ(t.track(0).radius_outliers, 0);
+  // Ten in a row: the evidence wins, the track takes the latest radius.
+  const Observation post = make_observation(2.0, 0.5, 0.2, 1e-4, 1e-5, false);
+  for (int k = 0; k < 9; ++k) t.update(&post, 1, g_scan, g_points);
+  EXPECT_NEAR(t.track(0).r_m, 0.127, 1e-6);
+  t.update(&post, 1, g_scan, g_points);
+  EXPECT_NEAR(t.track(0).r_m, 0.2, 1e-6);
+  EXPECT_EQ(t.stats().radius_resets, 1u);
+  EXPECT_EQ(t.stats().radius_outliers, 11u);
+}
