@@ -26,8 +26,9 @@ constexpr const char* kUsage =
     "Runs SCENARIO (default thesis-obstacle-1) processor in the loop: the compass, gps_lrf\n"
     "and master nodes' firmware images (compass_node_pil.elf, gps_lrf_node_pil.elf,\n"
     "master_node_pil.elf), each in its own `qemu-system-arm -M mps2-an385 -icount shift=0`,\n"
-    "their serial ports and CAN controllers routed over a framed link on UART0 (COBS, CRC-16,\n"
-    "sequence numbers) to the simulated world, sensors and CAN bus of `ugv sim`. The host\n"
+    "their serial ports and CAN controllers routed over a framed link (COBS, CRC-16,\n"
+    "sequence numbers; two host FIFOs the images read and write by semihosting) to the\n"
+    "simulated world, sensors and CAN bus of `ugv sim`. The host\n"
     "advances the three one 1 ms tick at a time, so a run is reproducible. Writes into DIR\n"
     "(default out/pil-<scenario>/) what `ugv sim` writes (summary.json, can.log, tick logs with\n"
     "the targets' slot times, trajectory.svg, heading.svg), and adds to summary.json\n"
@@ -83,8 +84,8 @@ std::string slot_table(const ugv::hostsim::pil::QemuNodeSet& nodes) {
     out += line;
   }
   for (const auto& n : nodes.target_nodes()) {
-    std::snprintf(line, sizeof line, "  %-8s total %.2f %% of 25 MHz; clock check %.5f; link %llu B in, %llu B out\n",
-                  n.node.c_str(), 100.0 * n.cpu_share, n.clock_ratio,
+    std::snprintf(line, sizeof line, "  %-8s total %.2f %% of 25 MHz; stack %u of %u B; clock check %.5f; link %llu B in, %llu B out\n",
+                  n.node.c_str(), 100.0 * n.cpu_share, n.stack_used, n.stack_size, n.clock_ratio,
                   static_cast<unsigned long long>(n.link_bytes_to_node),
                   static_cast<unsigned long long>(n.link_bytes_from_node));
     out += line;
@@ -160,7 +161,9 @@ int run(const std::vector<std::string>& args) {
     std::filesystem::create_directories(out_dir, ec);
     pil.qemu.console_log = std::filesystem::absolute(std::filesystem::path(out_dir) / "qemu-console.log");
     ugv::hostsim::pil::QemuNodeSet nodes(pil);
+    const auto loop_start = std::chrono::steady_clock::now();
     result = ugv::hostsim::sim::run(scenario, options, nodes);
+    const double loop_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
     if (printed) std::fprintf(stderr, "\n");
     ugv::hostsim::sim::write_outputs(result, scenario, out_dir);
     summary = ugv::hostsim::sim::summary_json(result);
@@ -182,8 +185,16 @@ int run(const std::vector<std::string>& args) {
                     {"link_bytes_from_node", n.link_bytes_from_node},
                     {"link_frames_dropped", n.link_dropped_host + n.link_dropped_node},
                     {"link_sequence_gaps", n.link_gaps_host + n.link_gaps_node},
-                    {"trace_records_dropped", n.trace_dropped}};
+                    {"trace_records_dropped", n.trace_dropped},
+                    {"stack_bytes_used", n.stack_used},
+                    {"stack_bytes", n.stack_size}};
       link_clean = link_clean && n.link_dropped_host + n.link_dropped_node + n.link_gaps_host + n.link_gaps_node == 0;
+      // The paint is gone to the stack's bottom: it overflowed into .bss (or
+      // came within a few words of it), and what the node computed is suspect.
+      if (n.stack_used + 32 > n.stack_size) {
+        throw std::runtime_error(n.node + ": the stack reached " + std::to_string(n.stack_used) + " of its " +
+                                 std::to_string(n.stack_size) + " bytes");
+      }
       if (std::abs(n.clock_ratio - 1.0) > 1e-3) {
         throw std::runtime_error(n.node + ": the board's timer measured " + std::to_string(n.clock_ratio) +
                                  " times the calibration loop's instructions: QEMU not at -icount shift=0?");
@@ -191,6 +202,18 @@ int run(const std::vector<std::string>& args) {
     }
     summary["target_nodes"] = tn;
     table = slot_table(nodes);
+    {
+      // Where the wall time went: the nodes are asked in turn (compass, gps_lrf,
+      // master) after all three were sent their tick, so a node's wait is what was
+      // left of its work once the ones before it had answered.
+      double waited = 0;
+      char wl[300];
+      for (const auto& n : nodes.target_nodes()) waited += n.wait_s;
+      std::snprintf(wl, sizeof wl, "  wall %.1f s in the loop: host %.1f s, waiting on compass %.1f s, gps_lrf %.1f s, master %.1f s\n",
+                    loop_wall, loop_wall - waited, nodes.target_nodes().at(0).wait_s,
+                    nodes.target_nodes().at(1).wait_s, nodes.target_nodes().at(2).wait_s);
+      table += wl;
+    }
     uint64_t scans = 0;
     for (const auto& c : result.counters) {
       if (c.first == "gps_lrf.scans_sent") scans = c.second;

@@ -68,7 +68,7 @@ enum class ToHost : uint8_t {
   Counter = 0x8C,    // u8 id, u32 value
   Track = 0x8D,      // f32 x, f32 y, f32 r, u16 hits, u8 confirmed
   Text = 0x8E,       // the node's status line (in pieces)
-  ReportDone = 0x8F, // u32 link_rx_dropped, u32 link_rx_gaps
+  ReportDone = 0x8F, // u32 link_rx_dropped, u32 link_rx_gaps, u32 trace_dropped, u32 stack used, u32 stack size (bytes)
   Fault = 0x90,      // text: the node refused something (bad parameter, frame too long)
   Gaussian = 0x91,   // f64 mu_x, f64 mu_y, f64 rho: one obstacle of the master's threat map
 };

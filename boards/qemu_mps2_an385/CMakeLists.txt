@@ -70,7 +70,7 @@ if(TARGET ugv_master_node)
 endif()
 
 # Processor-in-the-loop images: the same nodes with their serial ports and CAN
-# controller routed through the PIL link on UART0 to the host simulation (`ugv pil`).
+# controller routed through the PIL link (semihosting on two host FIFOs) to the host simulation (`ugv pil`).
 add_library(ugv_board_mps2_pil STATIC pil_board.cpp)
 target_link_libraries(ugv_board_mps2_pil PUBLIC ugv_board_mps2 ugv_pil_link ugv_can ugv_runtime PRIVATE ugv_warnings)
 target_compile_options(ugv_board_mps2_pil PRIVATE -fno-exceptions -fno-rtti)
@@ -84,7 +84,11 @@ if(TARGET ugv_gps_lrf_node)
     STACK 1536)
 endif()
 if(TARGET ugv_master_node)
+  # Stack: 4260 B measured at the deepest over the whole of thesis-obstacle-1
+  # (`ugv pil` reports it; 4096 overflowed into .bss at 13 s).
+  # Stack: 4260 B at the deepest over the whole of thesis-obstacle-1 (`ugv pil`
+  # reports it); 4096 overflowed into .bss at 13 s.
   ugv_firmware(master_node_pil SOURCES images/master_node_pil_main.cpp
     LIBS ugv_board_mps2_pil ugv_master_node ugv_mapper ugv_ptem ugv_pose_history ugv_guidance ugv_controller
-         ugv_pwm ugv_dead_reckoning ugv_geo ugv_node_common ugv_can ugv_pil_link ugv_runtime STACK 4096)
+         ugv_pwm ugv_dead_reckoning ugv_geo ugv_node_common ugv_can ugv_pil_link ugv_runtime STACK 4480)
 endif()

@@ -55,7 +55,7 @@ void uart_rx_irq(unsigned i) {
 }
 
 // --- semihosting (ARM "bkpt 0xAB") ---
-enum : int { kSysOpen = 0x01, kSysClose = 0x02, kSysWrite0 = 0x04, kSysWrite = 0x05, kSysExit = 0x18 };
+enum : int { kSysOpen = 0x01, kSysClose = 0x02, kSysWrite0 = 0x04, kSysWrite = 0x05, kSysRead = 0x06, kSysExit = 0x18 };
 int semihost(int op, const void* arg) {
   register int r0 asm("r0") = op;
   register const void* r1 asm("r1") = arg;
@@ -84,6 +84,18 @@ uint32_t clock_us() {
   } while (t != g_ticks);
   const uint32_t elapsed_cycles = (g_reload - 1) - v;
   return t * g_us_per_tick + elapsed_cycles / (kCpuHz / 1000000u);
+}
+
+extern "C" uint32_t _sstack, _estack;  // mps2_an385.ld
+
+uint32_t stack_used_bytes() {
+  const uint32_t* p = &_sstack;
+  while (p < &_estack && *p == kStackPaint) ++p;
+  return static_cast<uint32_t>(reinterpret_cast<uintptr_t>(&_estack) - reinterpret_cast<uintptr_t>(p));
+}
+
+uint32_t stack_size_bytes() {
+  return static_cast<uint32_t>(reinterpret_cast<uintptr_t>(&_estack) - reinterpret_cast<uintptr_t>(&_sstack));
 }
 
 void wait_for_interrupt() { asm volatile("wfi"); }
@@ -132,11 +144,28 @@ void timer0_stop() { timer0().ctrl = 0; }
 
 void console_write(const char* text) { semihost(kSysWrite0, text); }
 
-HostFile::HostFile(const char* path) {
-  const uint32_t args[3] = {reinterpret_cast<uint32_t>(path), 5 /* "wb" */,
+int host_open(const char* path, HostMode mode) {
+  const uint32_t args[3] = {reinterpret_cast<uint32_t>(path), static_cast<uint32_t>(mode),
                             static_cast<uint32_t>(rt::string_length(path))};
-  handle_ = semihost(kSysOpen, args);
+  return semihost(kSysOpen, args);
 }
+
+int host_read(int handle, uint8_t* data, size_t size) {
+  const uint32_t args[3] = {static_cast<uint32_t>(handle), reinterpret_cast<uint32_t>(data),
+                            static_cast<uint32_t>(size)};
+  // SYS_READ answers the number of bytes it did not read.
+  const int left = semihost(kSysRead, args);
+  if (left < 0 || static_cast<size_t>(left) > size) return -1;
+  return static_cast<int>(size - static_cast<size_t>(left));
+}
+
+bool host_write(int handle, const uint8_t* data, size_t size) {
+  const uint32_t args[3] = {static_cast<uint32_t>(handle), reinterpret_cast<uint32_t>(data),
+                            static_cast<uint32_t>(size)};
+  return semihost(kSysWrite, args) == 0;
+}
+
+HostFile::HostFile(const char* path) : handle_(host_open(path, HostMode::WriteBinary)) {}
 
 HostFile::~HostFile() {
   if (handle_ >= 0) {
@@ -145,12 +174,7 @@ HostFile::~HostFile() {
   }
 }
 
-bool HostFile::write(const uint8_t* data, size_t size) {
-  if (handle_ < 0) return false;
-  const uint32_t args[3] = {static_cast<uint32_t>(handle_), reinterpret_cast<uint32_t>(data),
-                            static_cast<uint32_t>(size)};
-  return semihost(kSysWrite, args) == 0;
-}
+bool HostFile::write(const uint8_t* data, size_t size) { return handle_ >= 0 && host_write(handle_, data, size); }
 
 bool host_file_write(const char* path, const uint8_t* data, size_t size) {
   HostFile f(path);

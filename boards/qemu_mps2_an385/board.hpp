@@ -16,6 +16,11 @@ void init(uint32_t tick_hz = 1000);
 // Base ticks since init (incremented by the SysTick interrupt).
 uint32_t ticks();
 uint32_t clock_us();
+// The deepest the stack has been since reset (its unused part keeps the paint
+// the reset handler put there), in bytes.
+uint32_t stack_used_bytes();
+uint32_t stack_size_bytes();
+inline constexpr uint32_t kStackPaint = 0x5AC35AC3u;
 // Sleeps until the next interrupt.
 void wait_for_interrupt();
 
@@ -51,6 +56,14 @@ class HostFile {
  private:
   int handle_;
 };
+// Host files through semihosting, one trap per call (SYS_OPEN, SYS_READ,
+// SYS_WRITE). host_open returns a handle or -1; host_read blocks until the host
+// has at least one byte (a FIFO delivers what is there), returns the bytes read,
+// 0 at end of file, -1 on error; host_write returns whether all was written.
+enum class HostMode : uint32_t { ReadBinary = 1, WriteBinary = 5 };
+int host_open(const char* path, HostMode mode);
+int host_read(int handle, uint8_t* data, size_t size);
+bool host_write(int handle, const uint8_t* data, size_t size);
 [[noreturn]] void exit(int status);
 
 }  // namespace ugv::boards::mps2

@@ -53,6 +53,7 @@ SECTIONS
   .stack (NOLOAD) :
   {
     . = ALIGN(8);
+    _sstack = .;
     . += DEFINED(__stack_size) ? __stack_size : 0x1000;
     . = ALIGN(8);
     _estack = .;

@@ -8,21 +8,22 @@
 namespace ugv::boards::mps2::pil_board {
 namespace {
 
-constexpr unsigned kLinkUart = 0;
-constexpr uint32_t kLinkBaud = 921600;  // QEMU does not pace its UARTs; a board would
-
-// UART0 is polled: its one-byte receive buffer is the flow control (QEMU hands
-// it the host's next byte only when the node has taken the last), so nothing is
-// lost while the node is busy. Its receive interrupt is enabled only to end WFI;
-// PRIMASK stays set, so no handler runs (and none lands inside a slot).
-struct UartRegs {
-  volatile uint32_t data, state, ctrl, intstatus, bauddiv;
-};
-UartRegs& link_uart() { return *reinterpret_cast<UartRegs*>(0x40004000u); }
-constexpr uint32_t kUartRxFull = 1u << 1, kUartRxIntEn = 1u << 3, kUartRxInt = 1u << 1;
-constexpr unsigned kLinkRxIrq = 0;
-volatile uint32_t* const kNvicIser = reinterpret_cast<volatile uint32_t*>(0xE000E100u);
-volatile uint32_t* const kNvicIcpr = reinterpret_cast<volatile uint32_t*>(0xE000E280u);
+// The link runs over two host FIFOs that the host creates in QEMU's working
+// folder, read and written through semihosting. Each SYS_READ or SYS_WRITE is one
+// synchronous trap that moves a whole buffer. (QEMU's CMSDK UART moves one byte
+// per turn of its main loop, which made the LRF stream, ~22 kB per simulated
+// second, the run's bottleneck.) The trap stops the core's clock under -icount:
+// no instructions run while the host answers, so the slots' instruction counts
+// and the run are the same as with any other link. A read blocks until the host
+// has written; the FIFO is the flow control. No interrupt is involved: PRIMASK
+// stays set, so no handler lands inside a slot.
+constexpr const char* kToNode = "pil-to-node";
+constexpr const char* kFromNode = "pil-from-node";
+int g_rx_handle = -1, g_tx_handle = -1;
+// What the last read brought that the decoder has not taken yet. Small: the RAM
+// budgets are tight, and a tick's input is one or two reads of this.
+uint8_t g_rx[64];
+uint16_t g_rx_len = 0, g_rx_pos = 0;
 
 struct TimerRegs {
   volatile uint32_t ctrl, value, reload, intstatus;
@@ -90,9 +91,13 @@ void init(Node node, uint8_t slot_count) {
   g_last_count = t.value;
   rt::set_clock(&instruction_clock_us);
   asm volatile("cpsid i" ::: "memory");
-  uart_init(kLinkUart, kLinkBaud, nullptr, nullptr);
-  link_uart().ctrl = link_uart().ctrl | kUartRxIntEn;
-  kNvicIser[0] = 1u << kLinkRxIrq;
+  g_rx_handle = host_open(kToNode, HostMode::ReadBinary);
+  g_tx_handle = host_open(kFromNode, HostMode::WriteBinary);
+  if (g_rx_handle < 0 || g_tx_handle < 0) {
+    console_write("pil_board: no link (the host creates the FIFOs pil-to-node and pil-from-node in QEMU's "
+                  "working folder; semihosting must be enabled)\n");
+    exit(1);
+  }
 
   constexpr uint32_t kLoop = 100000;
   read_counter();
@@ -112,16 +117,15 @@ uint64_t instructions() {
 }
 
 const pil::Decoder& receive() {
-  UartRegs& u = link_uart();
   for (;;) {
-    while (u.state & kUartRxFull) {
-      const uint8_t b = static_cast<uint8_t>(u.data);
-      u.intstatus = kUartRxInt;
-      kNvicIcpr[0] = 1u << kLinkRxIrq;
-      if (g_decoder.feed(b)) return g_decoder;
+    while (g_rx_pos < g_rx_len) {
+      if (g_decoder.feed(g_rx[g_rx_pos++])) return g_decoder;
     }
-    // A byte arriving after the check leaves the interrupt pending: WFI returns.
-    wait_for_interrupt();
+    const int n = host_read(g_rx_handle, g_rx, sizeof g_rx);
+    // End of file: the host closed the link, the run is over.
+    if (n <= 0) exit(n == 0 ? 0 : 1);
+    g_rx_len = static_cast<uint16_t>(n);
+    g_rx_pos = 0;
   }
 }
 
@@ -130,7 +134,9 @@ void send(pil::Writer& frame) {
   const size_t n = frame.encode(g_tx_seq, out);
   if (n == 0) return;
   ++g_tx_seq;
-  uart_write(kLinkUart, out, n);
+  // One frame (≤ 246 bytes, less than PIPE_BUF) is written whole. A host that
+  // has gone leaves nothing to report to.
+  if (!host_write(g_tx_handle, out, n)) exit(1);
 }
 
 void send_text(pil::ToHost type, const char* text) {
@@ -214,7 +220,7 @@ void send_counter(uint8_t id, uint32_t value) {
 void report_done() {
   const pil::LinkStats& s = g_decoder.stats();
   pil::Writer w(pil::ToHost::ReportDone);
-  w.u32(s.dropped()).u32(s.seq_gaps).u32(trace_dropped());
+  w.u32(s.dropped()).u32(s.seq_gaps).u32(trace_dropped()).u32(stack_used_bytes()).u32(stack_size_bytes());
   send(w);
 }
 

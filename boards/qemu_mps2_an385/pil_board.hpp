@@ -1,7 +1,7 @@
 #pragma once
 // The processor-in-the-loop variant of the board: a node's serial ports and CAN
-// controller are routed through one link (boards/pil/link.hpp) on UART0 to the
-// host simulation, which supplies the world, the sensors and the bus and advances
+// controller are routed through one link (boards/pil/link.hpp), two host FIFOs
+// read and written by semihosting (pil_board.cpp says why), to the host simulation, which supplies the world, the sensors and the bus and advances
 // the node one base tick at a time. On the vehicle the same node code meets the
 // real UARTs and CAN controller instead.
 //
@@ -28,11 +28,10 @@ inline constexpr uint32_t kMaxTickMailboxes = 3;
 
 enum class Node : uint8_t { Compass = 1, GpsLrf = 2, Master = 3 };
 
-// Sets the link up on UART0, installs the instruction clock, calibrates it and
-// sends Hello.
+// Opens the link, installs the instruction clock, calibrates it and sends Hello.
 void init(Node node, uint8_t slot_count);
 
-// Waits (WFI) for the next good frame from the host; valid until the next call.
+// Waits for the next good frame from the host; valid until the next call.
 const pil::Decoder& receive();
 void send(pil::Writer& frame);
 void send_text(pil::ToHost type, const char* text);

@@ -5,7 +5,7 @@
 #include "boards/qemu_mps2_an385/board.hpp"
 
 extern "C" {
-extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _sstack, _estack;
 extern void (*__preinit_array_start[])();
 extern void (*__preinit_array_end[])();
 extern void (*__init_array_start[])();
@@ -97,7 +97,11 @@ __attribute__((section(".isr_vector"), used)) const Handler kVectorTable[16 + 32
     UART4TX_Handler,   // 21
 };
 
+// The stack below the reset handler's frame is painted, so that the deepest
+// use can be read off later (stack_used_bytes).
 extern "C" void Reset_Handler() {
+  uint32_t* const sp = static_cast<uint32_t*>(__builtin_frame_address(0));
+  for (uint32_t* p = &_sstack; p < sp - 16; ++p) *p = ugv::boards::mps2::kStackPaint;
   for (uint32_t *src = &_sidata, *dst = &_sdata; dst < &_edata;) *dst++ = *src++;
   for (uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0;
   for (auto* f = __preinit_array_start; f < __preinit_array_end; ++f) (*f)();
@@ -105,9 +109,33 @@ extern "C" void Reset_Handler() {
   ugv::boards::mps2::exit(main());
 }
 
-extern "C" void HardFault_Handler() {
-  ugv::boards::mps2::console_write("HARD FAULT\n");
+namespace {
+void put_hex(char* out, uint32_t v) {
+  for (int i = 7; i >= 0; --i, v >>= 4) out[i] = "0123456789abcdef"[v & 0xF];
+}
+}  // namespace
+
+// The stacked PC and LR and the fault status registers, for arm-none-eabi-addr2line.
+extern "C" void hard_fault_report(const uint32_t* frame) {
+  const volatile uint32_t* const scb = reinterpret_cast<const volatile uint32_t*>(0xE000ED28u);  // CFSR
+  char line[] = "HARD FAULT pc ........ lr ........ sp ........ cfsr ........ hfsr ........ bfar ........\n";
+  put_hex(line + 14, frame[6]);
+  put_hex(line + 26, frame[5]);
+  put_hex(line + 38, reinterpret_cast<uint32_t>(frame));
+  put_hex(line + 52, scb[0]);
+  put_hex(line + 66, scb[1]);
+  put_hex(line + 80, scb[4]);
+  ugv::boards::mps2::console_write(line);
   ugv::boards::mps2::exit(3);
+}
+
+extern "C" __attribute__((naked)) void HardFault_Handler() {
+  asm volatile(
+      "tst lr, #4\n"
+      "ite eq\n"
+      "mrseq r0, msp\n"
+      "mrsne r0, psp\n"
+      "b hard_fault_report\n");
 }
 
 extern "C" void Default_Handler() {

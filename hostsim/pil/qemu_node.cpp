@@ -3,8 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/socket.h>
-#include <sys/un.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,55 +45,43 @@ QemuNode::QemuNode(std::string name, const std::filesystem::path& elf, const Qem
                              " not found (build it: cmake --preset cortex-m3 && cmake --build build/cortex-m3)");
   }
   dir_ = make_temp_dir();
-  const std::filesystem::path sock = dir_ / "link.sock";
-  listen_fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  sockaddr_un addr{};
-  addr.sun_family = AF_UNIX;
-  if (sock.string().size() >= sizeof addr.sun_path) fail("socket path too long: " + sock.string());
-  std::strcpy(addr.sun_path, sock.c_str());
-  if (listen_fd_ < 0 || ::bind(listen_fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-      ::listen(listen_fd_, 1) != 0) {
-    fail("cannot listen on " + sock.string() + ": " + std::strerror(errno));
+  const std::filesystem::path to_node = dir_ / "pil-to-node", from_node = dir_ / "pil-from-node";
+  if (::mkfifo(to_node.c_str(), 0600) != 0 || ::mkfifo(from_node.c_str(), 0600) != 0) {
+    fail("cannot create the link's FIFOs in " + dir_.string() + ": " + std::strerror(errno));
   }
+  // Opened before QEMU starts, so that neither side waits in open(): the node's
+  // input read-write (a FIFO so opened never blocks, and the node's read sees end
+  // of file only when this side closes it), its output read-only non-blocking.
+  to_fd_ = ::open(to_node.c_str(), O_RDWR | O_CLOEXEC);
+  from_fd_ = ::open(from_node.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (to_fd_ < 0 || from_fd_ < 0) fail("cannot open the link's FIFOs: " + std::string(std::strerror(errno)));
   if (options_.console_log.empty()) options_.console_log = dir_ / "console.log";
+  const std::filesystem::path elf_abs = std::filesystem::absolute(elf_);
+  const std::filesystem::path log_abs = std::filesystem::absolute(options_.console_log);
 
-  const std::string chardev = "socket,id=link,path=" + sock.string();
   std::vector<std::string> args = {options_.qemu,   "-M",       "mps2-an385", "-display", "none",
-                                   "-monitor",      "none",     "-icount",    "shift=0,sleep=off",
+                                   "-monitor",      "none",     "-serial",    "null",
+                                   "-icount",       "shift=0,sleep=off",
                                    "-semihosting-config", "enable=on,target=native",
-                                   "-chardev",      chardev,    "-serial",    "chardev:link",
-                                   "-kernel",       elf_.string()};
+                                   "-kernel",       elf_abs.string()};
   pid_ = ::fork();
   if (pid_ < 0) fail(std::string("fork: ") + std::strerror(errno));
   if (pid_ == 0) {
-    const int log = ::open(options_.console_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int log = ::open(log_abs.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (log >= 0) {
       ::dup2(log, 1);
       ::dup2(log, 2);
     }
     const int null_in = ::open("/dev/null", O_RDONLY);
     if (null_in >= 0) ::dup2(null_in, 0);
+    // The image opens the FIFOs by these names, relative to its working folder.
+    if (::chdir(dir_.c_str()) != 0) ::_exit(126);
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     ::execvp(argv[0], argv.data());
     std::fprintf(stderr, "cannot run %s: %s (Debian package qemu-system-arm)\n", argv[0], std::strerror(errno));
     ::_exit(127);
-  }
-  // QEMU connects as the socket's client when it starts.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.answer_timeout_s);
-  for (;;) {
-    pollfd p{listen_fd_, POLLIN, 0};
-    if (::poll(&p, 1, 100) > 0) {
-      fd_ = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
-      if (fd_ >= 0) break;
-    }
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      fail("QEMU exited before connecting its link");
-    }
-    if (std::chrono::steady_clock::now() > deadline) fail("QEMU did not connect its link");
   }
   const std::vector<Frame> frames = collect_until(link::ToHost::Hello);
   link::Reader r = frames.back().reader();
@@ -103,15 +90,24 @@ QemuNode::QemuNode(std::string name, const std::filesystem::path& elf, const Qem
   hello_.loop_instructions = r.u32();
   hello_.loop_timer_counts = r.u32();
   hello_.instructions_per_count = r.u32();
+  wait_s_ = 0;  // the start-up is not the run's
 }
 
 QemuNode::~QemuNode() {
-  if (fd_ >= 0) ::close(fd_);
-  if (listen_fd_ >= 0) ::close(listen_fd_);
+  // Closing the node's input ends its blocking read: the image exits by itself.
+  if (to_fd_ >= 0) ::close(to_fd_);
+  if (from_fd_ >= 0) ::close(from_fd_);
   if (pid_ > 0) {
-    ::kill(pid_, SIGTERM);
     int status = 0;
-    ::waitpid(pid_, &status, 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (::waitpid(pid_, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, &status, 0);
+        break;
+      }
+      ::usleep(2000);
+    }
   }
   std::error_code ec;
   std::filesystem::remove_all(dir_, ec);
@@ -135,14 +131,9 @@ void QemuNode::send(link::Writer& frame) {
 void QemuNode::flush() {
   size_t off = 0;
   while (off < out_.size()) {
-    const ssize_t n = ::send(fd_, out_.data() + off, out_.size() - off, MSG_NOSIGNAL);
+    const ssize_t n = ::write(to_fd_, out_.data() + off, out_.size() - off);
     if (n < 0) {
       if (errno == EINTR) continue;
-      if (errno == EAGAIN) {
-        pollfd p{fd_, POLLOUT, 0};
-        ::poll(&p, 1, 100);
-        continue;
-      }
       fail(std::string("link write: ") + std::strerror(errno));
     }
     off += static_cast<size_t>(n);
@@ -151,12 +142,24 @@ void QemuNode::flush() {
   out_.clear();
 }
 
+void QemuNode::check_alive() {
+  int status = 0;
+  if (pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == pid_) {
+    pid_ = -1;
+    fail("QEMU exited (status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  }
+}
+
 bool QemuNode::read_some(int timeout_ms) {
-  pollfd p{fd_, POLLIN, 0};
+  // Before the image has opened its end, poll reports nothing (not a hang-up).
+  pollfd p{from_fd_, POLLIN, 0};
   const int r = ::poll(&p, 1, timeout_ms);
-  if (r <= 0) return false;
+  if (r <= 0) {
+    check_alive();
+    return false;
+  }
   uint8_t buf[4096];
-  const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+  const ssize_t n = ::read(from_fd_, buf, sizeof buf);
   if (n == 0) {
     int status = 0;
     if (pid_ > 0 && ::waitpid(pid_, &status, 0) == pid_) pid_ = -1;
@@ -179,7 +182,8 @@ bool QemuNode::read_some(int timeout_ms) {
 }
 
 std::vector<Frame> QemuNode::collect_until(link::ToHost type) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.answer_timeout_s);
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + std::chrono::duration<double>(options_.answer_timeout_s);
   size_t scanned = 0;
   for (;;) {
     for (; scanned < pending_.size(); ++scanned) {
@@ -191,6 +195,7 @@ std::vector<Frame> QemuNode::collect_until(link::ToHost type) {
         std::vector<Frame> out(std::make_move_iterator(pending_.begin()),
                                std::make_move_iterator(pending_.begin() + static_cast<std::ptrdiff_t>(scanned + 1)));
         pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(scanned + 1));
+        wait_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         return out;
       }
     }

@@ -1,7 +1,9 @@
 #pragma once
 // One node's PIL firmware image running in its own `qemu-system-arm -M
-// mps2-an385`, with the image's UART0 (the PIL link) on a Unix socket that this
-// side listens on. Instruction counted (-icount shift=0: one instruction per
+// mps2-an385`. The PIL link is a pair of FIFOs in a temporary folder that is
+// QEMU's working folder: the image reads pil-to-node and writes pil-from-node by
+// semihosting, a whole buffer per trap (boards/qemu_mps2_an385/pil_board.cpp).
+// Instruction counted (-icount shift=0: one instruction per
 // nanosecond of virtual time), idle skipped, so what the node computes and the
 // instructions its slots take are the same on every run.
 //
@@ -67,24 +69,27 @@ class QemuNode {
   const boards::pil::LinkStats& link_stats() const { return decoder_.stats(); }
   uint64_t bytes_sent() const { return bytes_sent_; }
   uint64_t bytes_received() const { return bytes_received_; }
+  // Wall seconds spent waiting for the node's answers (collect_until).
+  double wait_s() const { return wait_s_; }
 
  private:
   [[noreturn]] void fail(const std::string& what);
   bool read_some(int timeout_ms);
+  void check_alive();
 
   std::string name_;
   std::filesystem::path elf_;
   QemuOptions options_;
   std::filesystem::path dir_;
   pid_t pid_ = -1;
-  int listen_fd_ = -1;
-  int fd_ = -1;
+  int to_fd_ = -1, from_fd_ = -1;
   uint8_t tx_seq_ = 0;
   std::vector<uint8_t> out_;
   std::vector<Frame> pending_;
   boards::pil::Decoder decoder_;
   Hello hello_;
   uint64_t bytes_sent_ = 0, bytes_received_ = 0;
+  double wait_s_ = 0;
 };
 
 }  // namespace ugv::hostsim::pil

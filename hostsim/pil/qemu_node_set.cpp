@@ -309,6 +309,8 @@ sim::NodeFinal QemuNodeSet::finish() {
         tn.link_dropped_node = r.u32();
         tn.link_gaps_node = r.u32();
         tn.trace_dropped = r.u32();
+        tn.stack_used = r.u32();
+        tn.stack_size = r.u32();
       }
     }
     if (n.node == compass_.get()) fin.compass_status = text;
@@ -318,6 +320,7 @@ sim::NodeFinal QemuNodeSet::finish() {
     tn.link_bytes_from_node = n.node->bytes_received();
     tn.link_dropped_host = n.node->link_stats().dropped();
     tn.link_gaps_host = n.node->link_stats().seq_gaps;
+    tn.wait_s = n.node->wait_s();
     target_nodes_.push_back(tn);
   }
   fin.threat = [ptem](double x, double y) { return ptem->value(Eigen::Vector2d(x, y)); };

@@ -39,7 +39,9 @@ struct TargetNode {
   uint32_t link_dropped_host = 0, link_gaps_host = 0;  // frames the host refused
   uint32_t link_dropped_node = 0, link_gaps_node = 0;  // frames the node refused
   uint32_t trace_dropped = 0;                          // records the node's trace buffer lost
+  uint32_t stack_used = 0, stack_size = 0;             // bytes: the deepest since reset, the stack's size
   double cpu_share = 0;
+  double wait_s = 0;  // wall seconds the host waited for this node's answers (after the nodes before it)
 };
 
 class QemuNodeSet final : public sim::NodeSet {

@@ -85,11 +85,10 @@ if(TARGET compass_node_pil AND TARGET gps_lrf_node_pil AND TARGET master_node_pi
     COMMAND ${CMAKE_COMMAND} -E env UGV_PIL_IMAGES=${pil_images}
             ${UGV_HOST_BUILD_DIR}/tests/ugv_tests --gtest_filter=PilQemu.*)
   set_tests_properties(target.pil_compass_lockstep PROPERTIES TIMEOUT 120 FAIL_REGULAR_EXPRESSION "SKIPPED")
-  # thesis-obstacle-1 processor in the loop against ugv sim, same seed. A full
-  # mission takes ~23 wall seconds per simulated second on this 2-core machine
-  # (the link moves one byte per QEMU main-loop turn); the suite runs its first
-  # UGV_PIL_TEST_SECONDS, `ugv pil thesis-obstacle-1` the whole mission.
-  set(UGV_PIL_TEST_SECONDS 2 CACHE STRING "simulated seconds of the PIL comparison in the suite (0: the whole mission)")
+  # thesis-obstacle-1 processor in the loop against ugv sim, same seed: the whole
+  # mission (~16 wall seconds for its 79 s on a 2-core machine, the link moving a
+  # buffer per semihosting trap).
+  set(UGV_PIL_TEST_SECONDS 0 CACHE STRING "simulated seconds of the PIL comparison in the suite (0: the whole mission)")
   set(pil_limit "")
   if(UGV_PIL_TEST_SECONDS GREATER 0)
     set(pil_limit -DTIME_LIMIT=${UGV_PIL_TEST_SECONDS})
@@ -98,5 +97,5 @@ if(TARGET compass_node_pil AND TARGET gps_lrf_node_pil AND TARGET master_node_pi
     COMMAND ${CMAKE_COMMAND} -DUGV=${UGV_HOST_BUILD_DIR}/tools/ugv -DIMAGES=${pil_images}
             -DOUT=${CMAKE_BINARY_DIR}/pil-compare -DSCENARIO=thesis-obstacle-1 ${pil_limit}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_pil_sim.cmake)
-  set_tests_properties(target.pil_thesis_obstacle_1_matches_sim PROPERTIES TIMEOUT 3600)
+  set_tests_properties(target.pil_thesis_obstacle_1_matches_sim PROPERTIES TIMEOUT 600)
 endif()
