@@ -64,9 +64,11 @@ if(TARGET ugv_gps_lrf_node)
     LIBS ugv_gps_lrf_node ugv_node_common ugv_nmea ugv_scip ugv_can ugv_runtime STACK 1280)
 endif()
 if(TARGET ugv_master_node)
+  # Stack: the same node code as master_node_pil, which measured 4260 B at the
+  # deepest over the whole of thesis-obstacle-1 processor in the loop.
   ugv_firmware(master_node SOURCES images/master_node_main.cpp
     LIBS ugv_master_node ugv_mapper ugv_ptem ugv_pose_history ugv_guidance ugv_controller ugv_pwm
-         ugv_dead_reckoning ugv_geo ugv_node_common ugv_can ugv_runtime STACK 4096)
+         ugv_dead_reckoning ugv_geo ugv_node_common ugv_can ugv_runtime STACK 4608)
 endif()
 
 # Processor-in-the-loop images: the same nodes with their serial ports and CAN
@@ -86,8 +88,6 @@ endif()
 if(TARGET ugv_master_node)
   # Stack: 4260 B measured at the deepest over the whole of thesis-obstacle-1
   # (`ugv pil` reports it; 4096 overflowed into .bss at 13 s).
-  # Stack: 4260 B at the deepest over the whole of thesis-obstacle-1 (`ugv pil`
-  # reports it); 4096 overflowed into .bss at 13 s.
   ugv_firmware(master_node_pil SOURCES images/master_node_pil_main.cpp
     LIBS ugv_board_mps2_pil ugv_master_node ugv_mapper ugv_ptem ugv_pose_history ugv_guidance ugv_controller
          ugv_pwm ugv_dead_reckoning ugv_geo ugv_node_common ugv_can ugv_pil_link ugv_runtime STACK 4480)

@@ -204,7 +204,7 @@ void TrackTable::update(const Observation* obs, uint16_t n, const Scan& scan,
     switch (visibility(t.x_m, t.y_m, t.r_m, scan, points)) {
       case Visibility::Visible:
         t.confidence = static_cast<float>(t.confidence * config_.fade);
-        if (t.misses < UINT16_MAX) ++t.misses;
+        if (t.misses < UINT8_MAX) ++t.misses;
         ++stats_.faded;
         break;
       case Visibility::Occluded: ++stats_.occluded; break;

@@ -31,7 +31,7 @@
 // is counted: a fresh obstacle in front of the vehicle matters more than the
 // weakest remembered one.
 //
-// RAM: 40 bytes per track, 1280 bytes for 32.
+// RAM: 36 bytes per track, 1152 bytes for 32.
 #include <cstdint>
 
 #include "machines/mapper/clusters.hpp"
@@ -68,7 +68,7 @@ struct Track {
   uint32_t last_seen_scan;
   uint16_t id;
   uint16_t hits;
-  uint16_t misses;  // consecutive scans in view without a hit
+  uint8_t misses;   // consecutive scans in view without a hit (saturating)
   uint8_t radius_outliers;  // consecutive observations whose radius failed the gate
   bool confirmed;
   bool wall;
