@@ -58,9 +58,11 @@ uint16_t segment_scan(const Scan& scan, const ScanPoints& points, const SegmentC
                                        : std::sin(dphi) / std::sin(config.lambda_rad - dphi);
         const double r_prev_m = scan.range_mm[prev] * 1e-3;
         const double d_max = r_prev_m * factor + 3.0 * config.sigma_r_m;
-        const double d = hypot2(static_cast<double>(points.x_m[i]) - points.x_m[prev],
-                                static_cast<double>(points.y_m[i]) - points.y_m[prev]);
-        joined = d <= d_max;
+        // Squared: a square root per return is a large share of a scan's cost on
+        // a processor without floating-point hardware.
+        const double dx = static_cast<double>(points.x_m[i]) - points.x_m[prev];
+        const double dy = static_cast<double>(points.y_m[i]) - points.y_m[prev];
+        joined = dx * dx + dy * dy <= d_max * d_max;
       }
       if (joined) {
         cur.last = i;
