@@ -16,13 +16,15 @@
 #include "hostsim/sim/outputs.hpp"
 #include "hostsim/sim/simulation.hpp"
 #include "tools/command.hpp"
+#include "tools/scenario_path.hpp"
 
 #include <nlohmann/json.hpp>
 
 namespace {
 
 constexpr const char* kUsage =
-    "usage: ugv sim [SCENARIO] [--seed N] [--out DIR] [--json] [--time-limit S] [--reproducible] [--quiet]\n"
+    "usage: ugv sim [SCENARIO] [--seed N] [--out DIR] [--json] [--time-limit S] [--reproducible]\n"
+    "               [--drive-frames] [--quiet]\n"
     "       ugv sim --campaign random [--runs N] [--seed S] [--jobs J] [--out DIR] [--json]\n"
     "\n"
     "Runs SCENARIO (a file, or a name in the scenarios folder; default thesis-obstacle-1)\n"
@@ -45,6 +47,10 @@ constexpr const char* kUsage =
     "  --time-limit S    stop after S simulated seconds (default: the scenario's)\n"
     "  --reproducible    slot times from the simulation's clock (all zero) instead of the\n"
     "                    host's: every file is then byte-identical between runs\n"
+    "  --drive-frames    the bench's wiring: encoder counts and duties go over the bus as\n"
+    "                    drive frames between the master and a plant node (as with\n"
+    "                    ugv plant), so can.log holds all the master received and\n"
+    "                    `ugv replay` can run the master from it\n"
     "  --quiet           no progress line\n"
     "\n"
     "Campaign: N random fields (3-8 cylinders of radius 0.1-0.3 m near the legs of a random\n"
@@ -61,11 +67,7 @@ constexpr const char* kUsage =
     "Exit status: 0 the mission succeeded (every waypoint, no collision), 1 it did not,\n"
     "2 bad arguments or scenario.\n";
 
-std::filesystem::path scenarios_dir() {
-  if (const char* env = std::getenv("UGV_SCENARIOS")) return env;
-  if (std::filesystem::is_directory("scenarios")) return "scenarios";
-  return std::filesystem::path(UGV_SOURCE_DIR) / "scenarios";
-}
+using ugv::tools::scenarios_dir;
 
 bool parse_count(const std::string& v, int& out) {
   char* end = nullptr;
@@ -166,6 +168,8 @@ int run(const std::vector<std::string>& args) {
       json = true;
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--drive-frames") {
+      options.drive_frames = true;
     } else if (a == "--reproducible") {
       options.slot_clock = ugv::hostsim::sim::SimOptions::SlotClock::Virtual;
     } else if (a == "--seed" || a == "--out" || a == "--time-limit" || a == "--campaign" || a == "--runs" ||

@@ -3,7 +3,7 @@
 if(TARGET ugv_master_node AND TARGET ugv_gps_lrf_node AND TARGET ugv_compass_node AND TARGET ugv_hostsim_scenario)
   find_package(nlohmann_json 3 REQUIRED)
   ugv_component(ugv_hostsim_sim
-    SOURCES simulation.cpp outputs.cpp campaign.cpp
+    SOURCES simulation.cpp master_config.cpp outputs.cpp campaign.cpp
     DEPENDS ugv_hostsim_scenario ugv_hostsim_bus ugv_hostsim_report ugv_master_node ugv_gps_lrf_node
             ugv_compass_node ugv_board_host ugv_board_sim nlohmann_json::nlohmann_json
     TESTS tests/hostsim/simulation_test.cpp tests/hostsim/sim_cli_test.cpp tests/hostsim/campaign_test.cpp

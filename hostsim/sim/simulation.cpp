@@ -2,14 +2,19 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "boards/host/host_board.hpp"
+#include "boards/host/plant_link.hpp"
 #include "boards/sim/lockstep.hpp"
 #include "hostsim/bus/can_bus.hpp"
 #include "hostsim/report/contour.hpp"
 #include "hostsim/scenario/scenario_world.hpp"
 #include "hostsim/sensors/uart.hpp"
+#include "hostsim/sim/master_config.hpp"
+#include "machines/can/message_map.hpp"
+#include "machines/can/signal_codec.hpp"
 #include "nodes/compass/compass_node.hpp"
 #include "nodes/gps_lrf/gps_lrf_node.hpp"
 #include "nodes/master/master_node.hpp"
@@ -45,12 +50,23 @@ void set_lrf_bitrate(void*, uint32_t bitrate) {
   g_loop.lrf_command_line->set_baud(bitrate);
 }
 
-dead_reckoning::EncoderCounts read_encoders(void*) {
-  dead_reckoning::EncoderCounts c;
+bool read_encoders(void*, dead_reckoning::EncoderCounts& c) {
   c.left = g_loop.world->world.tank().encoder_left();
   c.right = g_loop.world->world.tank().encoder_right();
-  return c;
+  return true;
 }
+
+// The plant node of drive_frames: duties from plant_pwm, a watchdog for a
+// silent master (as hostsim/plant has it).
+struct DrivePlant {
+  world::PwmDuties duties{};
+  int64_t last_pwm_ns = -1;
+  uint8_t encoder_seq = 0;
+  bool encoder_pending = false;
+  can::CanFrame encoder_frame{};
+  uint64_t pwm_frames = 0;
+};
+constexpr int64_t kPwmTimeoutNs = 100'000'000;
 
 void write_pwm(void*, const pwm::PwmDuty& d) {
   world::PwmDuties w;
@@ -66,64 +82,6 @@ uint64_t push_bytes(Ring& ring, const std::vector<uint8_t>& bytes) {
   uint64_t lost = 0;
   for (uint8_t b : bytes) lost += ring.push(b) ? 0 : 1;
   return lost;
-}
-
-master::Config master_config(const scenario::Scenario& s) {
-  master::Config c;
-  const world::TankParams& t = s.tank;
-  // A calibrated vehicle: counts per metre of ground travel (the slip measured
-  // on a known distance), b_eff from turning in place against the compass.
-  c.dead_reckoning.left_counts_per_m = t.encoder_ticks_per_m / (1.0 - t.slip_left);
-  c.dead_reckoning.right_counts_per_m = t.encoder_ticks_per_m / (1.0 - t.slip_right);
-  c.dead_reckoning.track_width_m = t.effective_track_m;
-  c.controller.wheel_radius_m = t.sprocket_radius_m;
-  c.controller.track_width_m = t.effective_track_m;
-  c.controller.omega_max_radps = t.top_speed_mps / t.sprocket_radius_m;
-  c.controller.max_speed_mps = t.top_speed_mps;
-  c.pwm.omega_max_radps = c.controller.omega_max_radps;
-  c.mapper.transform.mount_x_fwd_m = s.lrf.mount_forward_m;
-  // Guidance treats the vehicle as a point, so obstacles grow by the radius of
-  // the circle around the hull (its corners sweep that when it turns), not by
-  // its half-width alone.
-  c.mapper.vehicle_half_width_m = std::hypot(0.5 * t.length_m, 0.5 * t.width_m);
-  c.mapper.restricted_level = s.ptem.threshold;
-  // NF is the site's frame: the RTK base is surveyed in.
-  c.gps.origin_given = true;
-  c.gps.origin_lat_deg = s.site.origin_lat_deg;
-  c.gps.origin_lon_deg = s.site.origin_lon_deg;
-  if (s.mission.waypoints.size() > guidance::Waypoints::kCapacity) {
-    throw std::runtime_error("scenario " + s.name + ": the master holds at most " +
-                             std::to_string(guidance::Waypoints::kCapacity) + " waypoints");
-  }
-  c.mission_count = static_cast<uint8_t>(s.mission.waypoints.size());
-  for (size_t i = 0; i < s.mission.waypoints.size(); ++i) {
-    c.mission[i] = Eigen::Vector2d(s.mission.waypoints[i].x_m, s.mission.waypoints[i].y_m);
-  }
-  c.waypoints.proximity_m = s.mission.proximity_m;
-  c.follower.vt_proximity_m = s.mission.vt_proximity_m;
-  c.start_x_m = s.start.x_m;
-  c.start_y_m = s.start.y_m;
-  c.start_heading_rad = s.start.heading_rad;
-  if (s.ptem.source == scenario::Ptem::Source::Prefed) {
-    if (s.ptem.prefed.size() > master::kMaxPrefed) {
-      throw std::runtime_error("scenario " + s.name + ": at most " + std::to_string(master::kMaxPrefed) +
-                               " prefed obstacles");
-    }
-    c.use_prefed = true;
-    c.prefed_count = static_cast<uint8_t>(s.ptem.prefed.size());
-    const double grow = c.mapper.vehicle_half_width_m + c.mapper.margin_m;
-    for (size_t i = 0; i < s.ptem.prefed.size(); ++i) {
-      const scenario::PrefedObstacle& o = s.ptem.prefed[i];
-      double r = o.radius_m;
-      if (o.sigma_m) {
-        // A given σ fixes the boundary; the master grows every radius by the
-        // vehicle's half-width and margin, so give it the radius that yields it.
-        r = ptem::boundary_radius_m(*o.sigma_m * *o.sigma_m, s.ptem.threshold) - grow;
-      }
-      c.prefed[i] = master::PrefedObstacle{o.x_m, o.y_m, r};
-    }
-  }
-  return c;
 }
 
 void append(void* context, const uint8_t* data, size_t size) {
@@ -184,14 +142,30 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
 
   bus::BusParams bp;
   bus::CanBus can_bus(bp);
-  const int master_node = can_bus.attach("master", [](const can::CanFrame& f, int64_t t_ns) {
+  std::optional<boards::host::PlantLink> drive_link;
+  DrivePlant drive_plant;
+  const int master_node = can_bus.attach("master", [&drive_link](const can::CanFrame& f, int64_t t_ns) {
     can::CanFrame rx = f;
     // The master's clock: its tick count times 1 ms, from its boot.
     rx.time_us = static_cast<uint32_t>((t_ns / 1000) + int64_t{kMasterFirstTick} * kTickUs);
+    if (drive_link && drive_link->take(rx)) return;
     master::can_rx().push(rx);
   });
   const int compass_node = can_bus.attach("compass", [](const can::CanFrame&, int64_t) {});
   const int gps_lrf_node = can_bus.attach("gps_lrf", [](const can::CanFrame&, int64_t) {});
+  int plant_node = -1;
+  if (options.drive_frames) {
+    plant_node = can_bus.attach("plant", [&drive_plant](const can::CanFrame& f, int64_t t_ns) {
+      if (f.id != can::id::plant_pwm || f.dlc != can::message(can::id::plant_pwm).dlc) return;
+      drive_plant.duties.right_forward = can::unpack(f, can::plant_pwm::right_forward);
+      drive_plant.duties.right_back = can::unpack(f, can::plant_pwm::right_back);
+      drive_plant.duties.left_forward = can::unpack(f, can::plant_pwm::left_forward);
+      drive_plant.duties.left_back = can::unpack(f, can::plant_pwm::left_back);
+      drive_plant.last_pwm_ns = t_ns;
+      ++drive_plant.pwm_frames;
+    });
+    drive_link.emplace(can_bus.port(master_node));
+  }
   if (options.keep_can_log) {
     can_bus.set_observer([&result](const bus::Delivered& d) { result.can_log.push_back({d.end_ns, d.frame}); });
   }
@@ -211,8 +185,12 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
   rt::install_ticklog(&gps_lrf_log);
   gps_lrf::start(kGpsLrfFirstTick, can_bus.port(gps_lrf_node), gc);
   rt::install_ticklog(&master_log);
-  master::start(kMasterFirstTick, can_bus.port(master_node), master::Board{nullptr, &read_encoders, &write_pwm},
-                master_config(s));
+  const master::Board board =
+      drive_link ? master::Board{&*drive_link, &boards::host::PlantLink::read_encoders_fn,
+                                 &boards::host::PlantLink::write_pwm_fn}
+                 : master::Board{nullptr, &read_encoders, &write_pwm};
+  if (drive_link) drive_link->set_tick(kMasterFirstTick);
+  master::start(kMasterFirstTick, can_bus.port(master_node), board, master_config(s));
 
   const uint64_t limit_ticks = static_cast<uint64_t>(std::llround(s.time_limit_s * 1000.0));
   const uint64_t sample_every = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(options.sample_period_s * 1000.0)));
@@ -246,6 +224,8 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
       lrf_lost += gps_lrf::lrf_rx().push(bytes[i]) ? 0 : 1;
     }
     // 2. the bus
+    const uint32_t mt = kMasterFirstTick + static_cast<uint32_t>(k);
+    if (drive_link) drive_link->set_tick(mt);
     can_bus.advance_to(t);
     // 3. the nodes
     rt::install_ticklog(&compass_log);
@@ -274,10 +254,29 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
       if (!got.empty()) w.lrf.receive(got, t + kTickNs);
     }
     rt::install_ticklog(&master_log);
-    const uint32_t mt = kMasterFirstTick + static_cast<uint32_t>(k);
     master::run_tick(mt, mt);
+    if (drive_link) drive_link->flush();
     // 4. the world
+    if (drive_link) {
+      const bool fresh = drive_plant.last_pwm_ns >= 0 && t - drive_plant.last_pwm_ns <= kPwmTimeoutNs;
+      w.world.set_duties(fresh ? drive_plant.duties : world::PwmDuties{});
+    }
     w.world.step();
+    if (drive_link) {
+      // The plant latches its counters every 10 ms.
+      if ((k + 1) % 10 == 0) {
+        can::CanFrame& e = drive_plant.encoder_frame;
+        e = can::make_frame(can::message(can::id::plant_encoders));
+        can::pack_raw(e, can::plant_encoders::left_count, w.world.tank().encoder_left());
+        can::pack_raw(e, can::plant_encoders::right_count, w.world.tank().encoder_right());
+        can::pack_raw(e, can::plant_encoders::seq, drive_plant.encoder_seq++);
+        drive_plant.encoder_pending = true;
+      }
+      const can::CanPort plant_port = can_bus.port(plant_node);
+      if (drive_plant.encoder_pending && plant_port.try_send(plant_port.context, drive_plant.encoder_frame)) {
+        drive_plant.encoder_pending = false;
+      }
+    }
     virtual_clock.advance();
 
     const world::Pose& p = w.world.tank().pose();
@@ -429,6 +428,13 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options) 
       {"follower.traps", master::follower().traps()},
       {"follower.side_switches", master::follower().side_switches()},
   };
+  if (drive_link) {
+    result.counters.insert(result.counters.end(),
+                           {{"master.encoders_stale", mc.encoders_stale},
+                            {"master.encoder_frames_lost", drive_link->counters().encoder_lost},
+                            {"master.pwm_frames_sent", drive_link->counters().pwm_sent},
+                            {"plant.pwm_frames", drive_plant.pwm_frames}});
+  }
   result.final_guidance = master::follower().state_name();
 
   if (options.keep_contours) {

@@ -42,6 +42,12 @@ struct SimOptions {
   bool keep_laser_hits = true;
   bool keep_can_log = true;              // every frame on the wire, for can.log
   bool keep_contours = true;             // restricted areas of the final map, for the plot
+  // The bench's wiring instead of the tank's: encoder counts and duties travel
+  // as drive frames (plant_encoders every 10 ms, plant_pwm) on the bus between
+  // the master and a plant node, through the same board code as `ugv node
+  // master` (boards/host PlantLink). The can.log then holds everything the
+  // master received, so `ugv replay` can run the master from it.
+  bool drive_frames = false;
   // Called about once a simulated second with (simulated s, time limit s).
   std::function<void(double, double)> progress;
 };

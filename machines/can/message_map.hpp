@@ -7,6 +7,8 @@
 // Conventions
 // - 11-bit ids; a lower id wins arbitration, so ids follow urgency:
 //     0x010… heartbeats   node clocks and liveness (safety: a silent node is stale)
+//     0x040… drive        PWM duties and encoder counts between the master and a
+//                         plant node (bench I/O board or simulated vehicle), 50/100 Hz
 //     0x100… compass      heading, 50 Hz
 //     0x200… GPS          position, time, status, velocity, 20 Hz
 //     0x300… laser scan   begin / data / end, 10 Hz scans
@@ -43,12 +45,15 @@
 
 namespace ugv::can {
 
-enum class Node : uint8_t { master, compass, gps_lrf };
-inline constexpr uint8_t kNodeCount = 3;
-inline constexpr const char* kNodeNames[kNodeCount] = {"master", "compass", "gps_lrf"};
+// plant: what drives the tracks and counts their encoders when they are not wired
+// to the master (a bench I/O board, or `ugv plant`, the simulated vehicle).
+enum class Node : uint8_t { master, compass, gps_lrf, plant };
+inline constexpr uint8_t kNodeCount = 4;
+inline constexpr const char* kNodeNames[kNodeCount] = {"master", "compass", "gps_lrf", "plant"};
 constexpr uint8_t node_bit(Node n) { return static_cast<uint8_t>(1u << static_cast<uint8_t>(n)); }
 inline constexpr uint8_t kToMaster = node_bit(Node::master);
 inline constexpr uint8_t kToSensors = node_bit(Node::compass) | node_bit(Node::gps_lrf);
+inline constexpr uint8_t kToPlant = node_bit(Node::plant);
 inline constexpr uint8_t kToNobody = 0;  // telemetry: for loggers and tools only
 
 enum class ByteOrder : uint8_t { intel, motorola };  // only intel is used (and supported)
@@ -140,6 +145,37 @@ UGV_CAN_SIGNAL(uptime_s);
 UGV_CAN_SIGNAL(seq);
 UGV_CAN_SIGNAL(mode);
 }  // namespace heartbeat
+
+// ── drive (master ↔ plant) ─────────────────────────────────────────────────────────
+// The four duties of the H-bridges (machines/pwm channel order) and the tracks'
+// quadrature counters, for a vehicle whose motors and encoders are not wired to
+// the master. Each direction carries a sequence number: a receiver tells a lost
+// frame (a gap) from a repeated one, and a silent sender by the frames' age.
+namespace plant_pwm {
+inline constexpr Signal kSignals[] = {
+    detail::u("right_forward", 0, 14, 0.0001, 0, 1, "", "duty of the right track's forward channel"),
+    detail::u("right_back", 14, 14, 0.0001, 0, 1, "", "duty of the right track's reverse channel"),
+    detail::u("left_forward", 28, 14, 0.0001, 0, 1, "", "duty of the left track's forward channel"),
+    detail::u("left_back", 42, 14, 0.0001, 0, 1, "", "duty of the left track's reverse channel"),
+    detail::u("seq", 56, 8, 1, 0, 255, "", "frame counter, wraps"),
+};
+UGV_CAN_SIGNAL(right_forward);
+UGV_CAN_SIGNAL(right_back);
+UGV_CAN_SIGNAL(left_forward);
+UGV_CAN_SIGNAL(left_back);
+UGV_CAN_SIGNAL(seq);
+}  // namespace plant_pwm
+
+namespace plant_encoders {
+inline constexpr Signal kSignals[] = {
+    detail::u("left_count", 0, 16, 1, 0, 65535, "", "left track's free-running quadrature counter, wraps"),
+    detail::u("right_count", 16, 16, 1, 0, 65535, "", "right track's free-running quadrature counter, wraps"),
+    detail::u("seq", 32, 8, 1, 0, 255, "", "frame counter, wraps: a gap is a lost frame"),
+};
+UGV_CAN_SIGNAL(left_count);
+UGV_CAN_SIGNAL(right_count);
+UGV_CAN_SIGNAL(seq);
+}  // namespace plant_encoders
 
 // ── compass ────────────────────────────────────────────────────────────────────────
 namespace compass_heading {
@@ -360,6 +396,8 @@ namespace id {
 inline constexpr uint16_t master_heartbeat = 0x010;
 inline constexpr uint16_t compass_heartbeat = 0x011;
 inline constexpr uint16_t gps_lrf_heartbeat = 0x012;
+inline constexpr uint16_t plant_pwm = 0x040;
+inline constexpr uint16_t plant_encoders = 0x041;
 inline constexpr uint16_t compass_heading = 0x100;
 inline constexpr uint16_t gps_position = 0x200;
 inline constexpr uint16_t gps_time = 0x201;
@@ -387,6 +425,10 @@ inline constexpr Message kMessages[] = {
                     heartbeat::kSignals, "compass node liveness and clock"),
     detail::message(id::gps_lrf_heartbeat, "gps_lrf_heartbeat", Node::gps_lrf, kToMaster, 100, 8,
                     heartbeat::kSignals, "gps_lrf node liveness and clock"),
+    detail::message(id::plant_pwm, "plant_pwm", Node::master, kToPlant, 20, 8, plant_pwm::kSignals,
+                    "the four H-bridge duties, sent on every control release"),
+    detail::message(id::plant_encoders, "plant_encoders", Node::plant, kToMaster, 10, 5,
+                    plant_encoders::kSignals, "the tracks' encoder counters, latched every 10 ms"),
     detail::message(id::compass_heading, "compass_heading", Node::compass, kToMaster, 20, 7,
                     compass_heading::kSignals, "true heading from the compass (HDT, or HDG corrected)"),
     detail::message(id::gps_position, "gps_position", Node::gps_lrf, kToMaster, 50, 8,

@@ -31,6 +31,7 @@ bool forward(void*, const can::CanFrame& frame) {
 Board g_board{};
 bool g_use_prefed = false;  // the only part of the Config needed after start()
 uint32_t g_tick = 0;  // the tick being run: the can_rx handlers write with it
+bool g_encoders_fresh = false;  // the board's last read_encoders
 
 Storage<rt::Ring<can::CanFrame, kCanRxRing>> g_rx_storage;
 rt::Ring<can::CanFrame, kCanRxRing>& g_rx = g_rx_storage.object;
@@ -103,6 +104,7 @@ struct InputCounters {
   uint32_t compass_samples = 0;
   uint32_t compass_no_clock = 0;
   uint32_t compass_malformed = 0;
+  uint32_t encoders_stale = 0;
   uint32_t scans_received = 0;
   uint32_t scans_unusable = 0;
 };
@@ -151,7 +153,13 @@ void on_scan(void*, const can::LaserScan& in) {
 
 // ── the node's own steps ──────────────────────────────────────────────────────
 void read_encoders(void*, uint32_t) {
-  if (g_board.read_encoders != nullptr) dead_reck.set_encoders(g_board.read_encoders(g_board.context));
+  dr::EncoderCounts counts;
+  g_encoders_fresh = g_board.read_encoders != nullptr && g_board.read_encoders(g_board.context, counts);
+  if (g_encoders_fresh) {
+    dead_reck.set_encoders(counts);
+  } else {
+    ++g_in.encoders_stale;
+  }
 }
 
 void fan_out_pose(void*, uint32_t tick) {
@@ -167,7 +175,8 @@ void fan_out_pose(void*, uint32_t tick) {
   g.heading_rad = p.heading_rad;
   g.speed_mps = p.speed_mps;
   g.stamp_tick = p.tick;
-  g.valid = (p.flags & dr::kEncodersValid) != 0;
+  // Without fresh counts the pose is a guess: nothing may steer by it.
+  g.valid = (p.flags & dr::kEncodersValid) != 0 && g_encoders_fresh;
   if (g.valid) rt_pose_history.write(tick, h);
   rt_pose_nav.write(tick, g);
   rt_pose_control.write(tick, g);
@@ -254,7 +263,7 @@ uint8_t node_mode(void*) {
   // Degraded while a sensor node is silent or the controller holds the vehicle
   // for stale data.
   if (can_tx.state() == can::TxState::Stalled) return 2;
-  if (!compass_mon.alive() || !gps_lrf_mon.alive()) return 2;
+  if (!compass_mon.alive() || !gps_lrf_mon.alive() || !g_encoders_fresh) return 2;
   if (tank.state() == controller::TankControllerState::Safe) return 2;
   return 1;
 }
@@ -273,6 +282,7 @@ void start(uint32_t first_tick, can::CanPort port, const Board& board, const Con
   g_use_prefed = config.use_prefed;
   g_tick = first_tick;
   g_scan_seq = 0;
+  g_encoders_fresh = false;
   g_in = InputCounters{};
   new (&g_rx) rt::Ring<can::CanFrame, kCanRxRing>();
 
@@ -381,6 +391,7 @@ Counters counters() {
   Counters c;
   c.compass_samples = g_in.compass_samples;
   c.compass_no_clock = g_in.compass_no_clock;
+  c.encoders_stale = g_in.encoders_stale;
   c.gps_fixes = gps_in.counters().fixes;
   c.scans_received = g_in.scans_received;
   c.scans_dropped = scan_rx.scans_dropped();
@@ -397,7 +408,7 @@ Counters counters() {
 void format_status(rt::Text& out) {
   const Counters c = counters();
   out.put("master node: compass samples ").num(c.compass_samples).put(" (before its clock ").num(c.compass_no_clock)
-      .put("), gps fixes ").num(c.gps_fixes).put(", scans received ").num(c.scans_received)
+      .put("), encoder releases stale ").num(c.encoders_stale).put(", gps fixes ").num(c.gps_fixes).put(", scans received ").num(c.scans_received)
       .put(" dropped ").num(c.scans_dropped).put(" unusable ").num(c.scans_unusable).put(" mapped ")
       .num(c.scans_mapped).put(", tracks ").num(mapper_m.tracks().confirmed_count())
       .put(", waypoint ").num(wps.status().index).put('/').num(wps.status().count)

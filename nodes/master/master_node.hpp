@@ -24,7 +24,8 @@
 //
 // Safety (machines/controller): speed zero within one control period when the
 // pose, the map's newest scan or the guidance command is stale, and on the stop
-// flag (mission finished). A silent gps_lrf node stops the scans, so the map
+// flag (mission finished). The pose is stale, too, while the board has no fresh
+// encoder counts. A silent gps_lrf node stops the scans, so the map
 // goes stale and the vehicle stops; a silent compass leaves dead reckoning on
 // the encoders (flagged), which can still drive.
 //
@@ -123,7 +124,10 @@ struct Config {
 struct Board {
   void* context = nullptr;
   // The two free-running quadrature counters, read once per dead-reckoning release.
-  dead_reckoning::EncoderCounts (*read_encoders)(void* context) = nullptr;
+  // False when the board has no fresh counts (encoders on another node whose
+  // frames stopped): the pose is then not valid, and the controller stops the
+  // vehicle within one control period.
+  bool (*read_encoders)(void* context, dead_reckoning::EncoderCounts& counts) = nullptr;
   // The four duties, written once per control release.
   void (*write_pwm)(void* context, const pwm::PwmDuty& duty) = nullptr;
 };
@@ -158,6 +162,7 @@ const can::NodeMonitor& gps_lrf_monitor();
 struct Counters {
   uint32_t compass_samples = 0;
   uint32_t compass_no_clock = 0;   // compass frames before the compass node's clock was known
+  uint32_t encoders_stale = 0;     // dead-reckoning releases without fresh encoder counts
   uint32_t gps_fixes = 0;
   uint32_t scans_received = 0;
   uint32_t scans_dropped = 0;      // by the receiver (gaps, CRC, timeouts)

@@ -50,7 +50,8 @@ const char* node_comment(uint8_t n) {
   static const char* comments[kNodeCount] = {
       "master node: dead reckoning, mapping, guidance, tank control, telemetry",
       "compass node: NMEA HDT/HDG from the compass",
-      "gps_lrf node: NMEA GGA/RMC from the GPS, SCIP 2.0 from the Hokuyo URG-04LX"};
+      "gps_lrf node: NMEA GGA/RMC from the GPS, SCIP 2.0 from the Hokuyo URG-04LX",
+      "plant: the tracks' H-bridges and encoders on the bus (a bench I/O board, or ugv plant)"};
   return comments[n];
 }
 

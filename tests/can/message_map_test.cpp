@@ -152,9 +152,39 @@ UGV_TEST(CanMessageMap, PositionQuantisation) {
   UGV_EXPECT_NEAR(compass_heading::heading_deg.scale, 0.01, 0.0);
 }
 
-// Lower id wins arbitration: heartbeats, then compass, GPS, scan, status, telemetry.
+// Duties right forward 0.5 → raw 5000 = 0x1388 in bits 0–13, left forward 1.0 →
+// 10000 = 0x2710 in bits 28–41 (bytes 3–5: 0x00 0x71 0x02), seq 0xAB in byte 7.
+// Encoders: left 0xFFFE, right 0x0102, seq 7 in a 5-byte frame.
+UGV_TEST(CanMessageMap, PlantFramesBytes) {
+  CanFrame p = make_frame(message(id::plant_pwm));
+  UGV_EXPECT_EQ(p.dlc, 8);
+  UGV_EXPECT_TRUE(pack(p, plant_pwm::right_forward, 0.5) == PackStatus::ok);
+  UGV_EXPECT_TRUE(pack(p, plant_pwm::right_back, 0.0) == PackStatus::ok);
+  UGV_EXPECT_TRUE(pack(p, plant_pwm::left_forward, 1.0) == PackStatus::ok);
+  UGV_EXPECT_TRUE(pack(p, plant_pwm::left_back, 0.0) == PackStatus::ok);
+  UGV_EXPECT_TRUE(pack_raw(p, plant_pwm::seq, 0xAB) == PackStatus::ok);
+  const uint8_t pwm_bytes[8] = {0x88, 0x13, 0x00, 0x00, 0x71, 0x02, 0x00, 0xAB};
+  UGV_EXPECT_TRUE(bytes_are(p, pwm_bytes));
+  UGV_EXPECT_TRUE(pack(p, plant_pwm::left_back, 1.0001) == PackStatus::above_max);
+  UGV_EXPECT_NEAR(unpack(p, plant_pwm::left_forward), 1.0, 0.0);
+
+  CanFrame e = make_frame(message(id::plant_encoders));
+  UGV_EXPECT_EQ(e.dlc, 5);
+  UGV_EXPECT_TRUE(pack_raw(e, plant_encoders::left_count, 0xFFFE) == PackStatus::ok);
+  UGV_EXPECT_TRUE(pack_raw(e, plant_encoders::right_count, 0x0102) == PackStatus::ok);
+  UGV_EXPECT_TRUE(pack_raw(e, plant_encoders::seq, 7) == PackStatus::ok);
+  const uint8_t enc_bytes[8] = {0xFE, 0xFF, 0x02, 0x01, 0x07, 0x00, 0x00, 0x00};
+  UGV_EXPECT_TRUE(bytes_are(e, enc_bytes));
+  UGV_EXPECT_TRUE(message(id::plant_encoders).sender == Node::plant);
+  UGV_EXPECT_EQ(message(id::plant_encoders).receivers, kToMaster);
+  UGV_EXPECT_EQ(message(id::plant_pwm).receivers, kToPlant);
+}
+
+// Lower id wins arbitration: heartbeats, then the drive frames, compass, GPS,
+// scan, status, telemetry.
 UGV_TEST(CanMessageMap, PriorityFollowsUrgency) {
   const uint16_t order[] = {id::master_heartbeat, id::compass_heartbeat, id::gps_lrf_heartbeat,
+                            id::plant_pwm,        id::plant_encoders,
                             id::compass_heading,  id::gps_position,      id::gps_time,
                             id::gps_status,       id::gps_velocity,      id::scan_begin,
                             id::scan_data,        id::scan_end,          id::master_status,
@@ -166,6 +196,15 @@ UGV_TEST(CanMessageMap, PriorityFollowsUrgency) {
     UGV_EXPECT_EQ(kMessages[i].id, order[i]);
     if (i > 0) {
       UGV_EXPECT_TRUE(order[i - 1] < order[i]);
+    }
+  }
+  // The drive loop's frames win over every sensor frame: a stop must not wait
+  // behind a laser scan.
+  for (const Message& m : kMessages) {
+    if (m.sender == Node::compass || m.sender == Node::gps_lrf) {
+      if (m.id >= 0x100) {
+        UGV_EXPECT_TRUE(m.id > id::plant_encoders);
+      }
     }
   }
   // Every telemetry frame loses to every sensor frame.

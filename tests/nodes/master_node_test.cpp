@@ -111,6 +111,7 @@ class Rig {
   }
 
   bool scans = true;
+  bool encoders = true;  // the board has fresh counts
   bool gps_lrf_alive = true;
   bool compass = true;
   bool gps = true;
@@ -137,7 +138,11 @@ class Rig {
   const std::vector<TruthState>& history() const { return truth_; }
 
  private:
-  static dead_reckoning::EncoderCounts read_encoders(void* self) { return static_cast<Rig*>(self)->plant_.counts(); }
+  static bool read_encoders(void* self, dead_reckoning::EncoderCounts& counts) {
+    auto* r = static_cast<Rig*>(self);
+    counts = r->plant_.counts();
+    return r->encoders;
+  }
   static void write_pwm(void* self, const pwm::PwmDuty& d) { static_cast<Rig*>(self)->plant_.set_duty(d); }
   static bool master_tx(void* self, const can::CanFrame& f) {
     static_cast<Rig*>(self)->master_frames_.push_back(f);
@@ -353,6 +358,26 @@ TEST(MasterNode, StopsWhenTheGpsLrfNodeFallsSilent) {
   rig.run_ticks(400);
   EXPECT_TRUE(rig.plant().stopped());
   EXPECT_TRUE(node::gps_lrf_monitor().state() == can::NodeMonitorState::Lost);
+}
+
+// Encoders on another node (a bench's plant): when their frames stop the pose is
+// no longer measured and the vehicle stops, within the next dead-reckoning
+// release (10 ms) and the control release after it (20 ms).
+TEST(MasterNode, StopsWithinOneControlPeriodWhenTheEncodersGoStale) {
+  Rig rig;
+  rig.run_ticks(8000);
+  ASSERT_FALSE(rig.plant().stopped());
+  const uint32_t stale_from = rig.now_tick();
+  rig.encoders = false;
+  ASSERT_TRUE(rig.run_until([&] { return rig.plant().stopped(); }, 1.0));
+  EXPECT_LE(rig.now_tick() - stale_from, 10u + 20u + 1u);
+  EXPECT_TRUE(node::controller().causes() & controller::TankController::kPoseStale);
+  EXPECT_GT(node::counters().encoders_stale, 0u);
+  rig.run_ticks(500);
+  EXPECT_TRUE(rig.plant().stopped());
+  rig.encoders = true;
+  EXPECT_TRUE(rig.run_until([&] { return !rig.plant().stopped(); }, 1.0));
+  ASSERT_TRUE(rig.run_until(mission_done, 200.0));
 }
 
 TEST(MasterNode, KeepsDrivingOnTheEncodersWhenTheCompassFails) {

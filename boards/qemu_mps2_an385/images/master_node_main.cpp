@@ -23,11 +23,11 @@ volatile uint16_t g_encoder_left = 0;
 volatile uint16_t g_encoder_right = 0;
 ugv::pwm::PwmDuty g_duty{};
 
-ugv::dead_reckoning::EncoderCounts read_encoders(void*) {
-  ugv::dead_reckoning::EncoderCounts c;
+// The counters are the board's own: always fresh.
+bool read_encoders(void*, ugv::dead_reckoning::EncoderCounts& c) {
   c.left = g_encoder_left;
   c.right = g_encoder_right;
-  return c;
+  return true;
 }
 void write_pwm(void*, const ugv::pwm::PwmDuty& duty) { g_duty = duty; }
 
