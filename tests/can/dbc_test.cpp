@@ -135,6 +135,17 @@ std::string render_markdown() {
        "and with the textbook stuffing bound (`machines/can/bit_length.hpp`; the true maximum "
        "for 8 bytes is 133). `tests/can/bus_load_test.cpp` prints the load of the whole bus "
        "counted frame by frame.\n\n";
+  o << "Ids follow urgency, lowest first: heartbeats (0x010…, node liveness and clocks), drive "
+       "frames (0x040…), compass (0x100), GPS (0x200…), laser scans (0x300…), node status "
+       "(0x500…), telemetry (0x600…). The drive frames carry the tracks' control loop between "
+       "the master and a plant node — an I/O board with the H-bridges and encoder counters, or "
+       "`ugv plant`, the simulated vehicle — on a bench or a vehicle whose tracks are not wired "
+       "to the master: they win over every sensor frame, so a stop (zero duties) never waits "
+       "behind a laser scan, and the encoder counts that dead reckoning integrates every 10 ms "
+       "arrive within one frame time. plant_pwm goes out on every control release (50 Hz), "
+       "plant_encoders every 10 ms; each carries a sequence number, so a receiver tells a lost "
+       "frame from a repeated one. The master holds the vehicle when no plant_encoders frame "
+       "has come for 50 ms; the plant stops the motors when no plant_pwm has come for 100 ms.\n\n";
   o << "Times are the sender's free-running microsecond clock (wraps every 71.6 min); the "
        "receiver relates node clocks through the heartbeats. Counters that a receiver "
        "differences wrap; uptime saturates.\n\n";
