@@ -6,9 +6,12 @@
 #   bus/       the CAN bus: arbitration, bit timing, bus load, candump logs
 #   report/    SVG plots of a run
 #   sim/       the closed loop of world, sensors, bus and nodes; ugv sim
+#   plant/     the world in real time for nodes running as processes: ptys for the
+#              sensor lines, drive frames on a SocketCAN interface; ugv plant
 add_subdirectory(world)
 add_subdirectory(sensors)
 add_subdirectory(scenario)
 add_subdirectory(bus)
 add_subdirectory(report)
 add_subdirectory(sim)
+add_subdirectory(plant)

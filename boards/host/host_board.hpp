@@ -13,6 +13,32 @@ uint64_t monotonic_ns();
 // Makes monotonic_us the runtime's clock (slot statistics, trace durations).
 void install_clock();
 
+// Paces ticks against CLOCK_MONOTONIC (absolute deadlines, so no drift) and
+// notes when tick 0 began on CLOCK_REALTIME as well: the clock of the kernel's
+// receive time stamps (SO_TIMESTAMP), which a node puts on its own clock.
+class Pacer {
+ public:
+  // tick_ns: the wall time of one tick (1 ms / time scale for a 1 ms tick).
+  explicit Pacer(double tick_ns) : tick_ns_(tick_ns) {}
+  // Tick 0 is due now.
+  void start();
+  // Sleeps until tick k is due; returns how many whole ticks the wall clock is
+  // already past it (0 when on time).
+  uint32_t wait_for(uint64_t k);
+  uint64_t due_ns(uint64_t k) const;  // CLOCK_MONOTONIC
+  int64_t start_realtime_ns() const { return start_realtime_ns_; }
+  double tick_ns() const { return tick_ns_; }
+  uint32_t late_ticks() const { return late_ticks_; }
+  uint32_t max_lateness_us() const { return max_lateness_us_; }
+
+ private:
+  double tick_ns_;
+  uint64_t start_ns_ = 0;
+  int64_t start_realtime_ns_ = 0;
+  uint32_t late_ticks_ = 0;
+  uint32_t max_lateness_us_ = 0;
+};
+
 struct PacingReport {
   uint32_t ticks_run = 0;
   uint32_t late_ticks = 0;      // ticks processed after the next one was already due

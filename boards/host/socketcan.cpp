@@ -29,6 +29,24 @@ std::string socket_failure(int err) {
 
 }  // namespace
 
+struct SocketCan::Batch {
+  static constexpr unsigned kFrames = 32;
+  can_frame frames[kFrames];
+  iovec iov[kFrames];
+  alignas(cmsghdr) char control[kFrames][CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(uint32_t))];
+  mmsghdr msgs[kFrames];
+  unsigned count = 0;
+  unsigned next = 0;
+};
+
+std::vector<can::IdFilter> message_map_filters(can::Node node) {
+  std::vector<can::IdFilter> filters;
+  for (const can::Message& m : can::kMessages) {
+    if ((m.receivers & can::node_bit(node)) != 0) filters.push_back({m.id, can::CanRx::kExactId});
+  }
+  return filters;
+}
+
 std::string SocketCan::unavailable_reason(const std::string& interface) {
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd < 0) return socket_failure(errno);
@@ -115,21 +133,35 @@ void SocketCan::count_error(uint32_t id, const uint8_t* data) {
   if ((id & CAN_ERR_PROT) != 0) ++counters_.bus_errors;
 }
 
+bool SocketCan::fill_batch() {
+  Batch& b = *batch_;
+  for (unsigned i = 0; i < Batch::kFrames; ++i) {
+    b.iov[i] = iovec{&b.frames[i], sizeof(can_frame)};
+    b.msgs[i] = mmsghdr{};
+    b.msgs[i].msg_hdr.msg_iov = &b.iov[i];
+    b.msgs[i].msg_hdr.msg_iovlen = 1;
+    b.msgs[i].msg_hdr.msg_control = b.control[i];
+    b.msgs[i].msg_hdr.msg_controllen = sizeof b.control[i];
+  }
+  const int n = recvmmsg(fd_, b.msgs, Batch::kFrames, MSG_DONTWAIT, nullptr);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return false;
+    fail(interface_, std::string("receive: ") + std::strerror(errno));
+  }
+  b.count = static_cast<unsigned>(n);
+  b.next = 0;
+  return n > 0;
+}
+
 bool SocketCan::receive(can::CanFrame& out, int64_t& time_ns) {
+  if (!batch_) batch_ = std::make_unique<Batch>();
+  Batch& b = *batch_;
   for (;;) {
-    can_frame k{};
-    iovec iov{&k, sizeof k};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(uint32_t))];
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof control;
-    const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
-    if (n < 0) {
-      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return false;
-      fail(interface_, std::string("receive: ") + std::strerror(errno));
-    }
+    if (b.next >= b.count && !fill_batch()) return false;
+    const unsigned i = b.next++;
+    const can_frame& k = b.frames[i];
+    msghdr& msg = b.msgs[i].msg_hdr;
+    const unsigned n = b.msgs[i].msg_len;
     time_ns = 0;
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
       if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMP) {
@@ -143,7 +175,7 @@ bool SocketCan::receive(can::CanFrame& out, int64_t& time_ns) {
         last_drop_count_ = drops;
       }
     }
-    if (n != static_cast<ssize_t>(sizeof k)) {
+    if (n != sizeof k) {
       ++counters_.not_classic;  // a CAN FD frame (larger struct)
       continue;
     }

@@ -15,14 +15,20 @@
 // Opening fails with an error that says why: the kernel has no CAN support, the
 // interface does not exist, or it is down (`ip link set can0 up type can bitrate 500000`).
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "machines/can/can_frame.hpp"
 #include "machines/can/can_rx.hpp"
 #include "machines/can/can_tx.hpp"
+#include "machines/can/message_map.hpp"
 
 namespace ugv::boards::host {
+
+// The kernel filters of a node from the message map: one exact filter for every
+// message the node is a receiver of.
+std::vector<can::IdFilter> message_map_filters(can::Node node);
 
 struct SocketCanCounters {
   uint64_t sent = 0;
@@ -68,11 +74,16 @@ class SocketCan {
     return static_cast<SocketCan*>(self)->try_send(frame);
   }
   void count_error(uint32_t can_id, const uint8_t* data);
+  bool fill_batch();
 
   std::string interface_;
   int fd_ = -1;
   SocketCanCounters counters_{};
   uint32_t last_drop_count_ = 0;
+  // Frames come from the kernel many at a time (recvmmsg): one system call
+  // per tick instead of one per frame.
+  struct Batch;
+  std::unique_ptr<Batch> batch_;
 };
 
 }  // namespace ugv::boards::host
