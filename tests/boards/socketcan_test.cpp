@@ -11,6 +11,7 @@
 #include <ctime>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "machines/can/message_map.hpp"
 #include "machines/can/signal_codec.hpp"
@@ -103,4 +104,68 @@ TEST(SocketCan, FramesTheKernelDroppedForASlowReaderAreCounted) {
   EXPECT_GT(slow.counters().rx_dropped, 0u);
   EXPECT_EQ(slow.counters().received + slow.counters().rx_dropped, static_cast<uint64_t>(sent) + 1);
   RecordProperty("received", static_cast<int>(slow.counters().received));
+}
+
+// A node's kernel filters are the message map's receivers: one exact id each.
+TEST(SocketCan, NodeFiltersComeFromTheMessageMap) {
+  const auto compass = ugv::boards::host::message_map_filters(can::Node::compass);
+  ASSERT_EQ(compass.size(), 1u);
+  EXPECT_EQ(compass[0].id, can::id::master_heartbeat);
+  EXPECT_EQ(compass[0].mask, can::CanRx::kExactId);
+  const auto plant = ugv::boards::host::message_map_filters(can::Node::plant);
+  ASSERT_EQ(plant.size(), 1u);
+  EXPECT_EQ(plant[0].id, can::id::plant_pwm);
+  const auto master = ugv::boards::host::message_map_filters(can::Node::master);
+  size_t for_master = 0;
+  for (const can::Message& m : can::kMessages) for_master += (m.receivers & can::kToMaster) != 0 ? 1 : 0;
+  EXPECT_EQ(master.size(), for_master);
+}
+
+TEST(SocketCan, TheKernelPassesANodeOnlyItsFrames) {
+  const std::string why = SocketCan::unavailable_reason(kBus);
+  if (!why.empty()) {
+    if (std::getenv("UGV_REQUIRE_VCAN") != nullptr) FAIL() << kBus << ": " << why;
+    GTEST_SKIP() << "needs " << kBus << ": " << why << " (runs in the VM test)";
+  }
+  SocketCan master(kBus, ugv::boards::host::message_map_filters(can::Node::master));
+  SocketCan sender(kBus);
+  const uint16_t ids[] = {can::id::telemetry_pose, can::id::compass_heading, can::id::master_heartbeat,
+                          can::id::plant_encoders, can::id::plant_pwm, can::id::scan_data};
+  for (uint16_t id : ids) ASSERT_TRUE(sender.try_send(can::make_frame(can::message(id))));
+  std::vector<uint16_t> got;
+  can::CanFrame f;
+  int64_t t_ns = 0;
+  while (receive_within(master, f, t_ns, 200)) got.push_back(f.id);
+  const std::vector<uint16_t> expected = {can::id::compass_heading, can::id::plant_encoders, can::id::scan_data};
+  EXPECT_EQ(got, expected);
+}
+
+// Read many at a time (recvmmsg), frames keep their order and their stamps rise.
+TEST(SocketCan, ABurstArrivesInOrderWithRisingStamps) {
+  const std::string why = SocketCan::unavailable_reason(kBus);
+  if (!why.empty()) {
+    if (std::getenv("UGV_REQUIRE_VCAN") != nullptr) FAIL() << kBus << ": " << why;
+    GTEST_SKIP() << "needs " << kBus << ": " << why << " (runs in the VM test)";
+  }
+  SocketCan rx(kBus);
+  SocketCan tx(kBus);
+  constexpr int kFrames = 200;  // several batches of the receiver
+  for (int i = 0; i < kFrames; ++i) {
+    can::CanFrame f = can::make_frame(can::message(can::id::scan_data));
+    f.data[0] = static_cast<uint8_t>(i);
+    f.data[1] = static_cast<uint8_t>(i >> 8);
+    ASSERT_TRUE(tx.try_send(f));
+  }
+  int n = 0;
+  int64_t last_ns = 0;
+  can::CanFrame f;
+  int64_t t_ns = 0;
+  while (n < kFrames && receive_within(rx, f, t_ns, 500)) {
+    EXPECT_EQ(f.data[0] | (f.data[1] << 8), n);
+    EXPECT_GE(t_ns, last_ns);
+    last_ns = t_ns;
+    ++n;
+  }
+  EXPECT_EQ(n, kFrames);
+  EXPECT_EQ(rx.counters().rx_dropped, 0u);
 }
