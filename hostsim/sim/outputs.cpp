@@ -151,7 +151,14 @@ std::string human_summary(const SimResult& r) {
   o << line;
   for (size_t i = 0; i < r.obstacles.size(); ++i) {
     const ObstacleResult& ob = r.obstacles[i];
-    if (ob.mapped) {
+    if (ob.mapped && ob.relative_samples == 0) {
+      // A plant sees the master's map only through its telemetry: no view from the vehicle.
+      std::snprintf(line, sizeof line,
+                    "  obstacle %zu at (%.2f, %.2f) r %.3f: mapped at (%.3f, %.3f) r %.3f — centre off %.3f m, "
+                    "radius off %+.3f m\n",
+                    i + 1, ob.x_m, ob.y_m, ob.r_m, ob.mapped_x_m, ob.mapped_y_m, ob.mapped_r_m, ob.centre_error_m,
+                    ob.radius_error_m);
+    } else if (ob.mapped) {
       std::snprintf(line, sizeof line,
                     "  obstacle %zu at (%.2f, %.2f) r %.3f: mapped at (%.3f, %.3f) r %.3f — centre off %.3f m "
                     "(seen from the vehicle: mean %.3f, max %.3f m), radius off %+.3f m\n",

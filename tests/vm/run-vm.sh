@@ -44,7 +44,7 @@ work=$(mktemp -d /tmp/ugv-vm.XXXXXX)
 root=$work/root
 mkdir -p "$root"/{bin,sbin,proc,sys,dev,tmp,modules,out}
 cp "$file_busybox" "$root/bin/busybox"
-for applet in sh mount insmod ip poweroff cat echo sleep kill mkdir ls cp tar sync date grep sed seq head tail wc; do
+for applet in sh mount insmod ip poweroff cat echo sleep kill mkdir ls cp tar sync date grep sed seq head tail wc cut; do
   ln -s busybox "$root/bin/$applet"
 done
 # Modules in dependency order; Debian may ship them xz-compressed.
