@@ -11,6 +11,7 @@ if(TARGET ugv_hostsim_plant)
     SOURCES bench/node_log.cpp bench/master_feed.cpp bench/bus_agreement.cpp
     DEPENDS ugv_hostsim_plant ugv_hostsim_sim ugv_hostsim_bus ugv_board_host ugv_board_sim ugv_master_node
     TESTS tests/tools/node_log_test.cpp tests/tools/bus_agreement_test.cpp tests/tools/node_cli_test.cpp
+          tests/tools/master_feed_test.cpp
     COMMANDS tools/node_command.cpp tools/plant_command.cpp tools/replay_command.cpp tools/bus_command.cpp)
 endif()
 

@@ -39,3 +39,16 @@ TEST(HostBoard, PacerStopsWhenAsked) {
   }, &stop);
   EXPECT_EQ(calls, 5u);
 }
+
+// Deadlines are absolute: tick k is due k tick lengths after the start, for any
+// tick length (a time scale of 4 makes a 1 ms tick 250 us of wall time).
+TEST(HostBoard, PacerDeadlinesForAScaledTick) {
+  Pacer pacer(1e6 / 4.0);
+  pacer.start();
+  EXPECT_EQ(pacer.due_ns(4) - pacer.due_ns(0), 1000000u);
+  EXPECT_EQ(pacer.due_ns(4000) - pacer.due_ns(0), 1000000000u);
+  Pacer third(1e6 / 3.0);  // 333 333.3 ns: no drift from rounding each tick
+  third.start();
+  EXPECT_EQ(third.due_ns(3000) - third.due_ns(0), 1000000000u);
+  EXPECT_GT(pacer.start_realtime_ns(), 1500000000LL * 1000000000LL) << "CLOCK_REALTIME, after 2017";
+}
