@@ -15,5 +15,8 @@ status=0
   "$here/mission.sh" "$k" "/bin/$(basename "$scenario")" || status=$?
 [ "$status" -eq 0 ] || { echo "mission-test: the VM run failed (status $status)"; exit 1; }
 [ -f "$out/master.log" ] || { echo "mission-test: the master's log did not come back from the VM"; exit 1; }
+# glibc picks FMA and AVX2 variants of some libm functions where the CPU has
+# them, and their last bit may differ from the plain ones the VM's emulated CPU
+# gets: the host's are switched off, so that both run the same arithmetic.
 echo "mission-test: replaying the master's log of the VM run on the host"
-"$ugv" replay "$out/master.log" --scenario "$scenario" --every 10
+GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA "$ugv" replay "$out/master.log" --scenario "$scenario" --every 10
