@@ -30,9 +30,9 @@ std::string read_for(SerialPort& port, size_t want) {
   return got;
 }
 
-std::string read_for(Pty& pty, size_t want) {
+std::string read_for(Pty& pty, size_t want, int ms = 2000) {
   std::string got;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
   uint8_t buf[256];
   while (got.size() < want && std::chrono::steady_clock::now() < until) {
     const size_t n = pty.read_some(buf, sizeof buf);
@@ -54,7 +54,7 @@ TEST(PlantPty, BytesBothWaysAndTheNodesRate) {
     // Nobody has the line yet: what the plant writes must not come back (raw, no echo).
     const std::string early = "QT\n";
     pty.write_some(reinterpret_cast<const uint8_t*>(early.data()), early.size());
-    EXPECT_EQ(read_for(pty, 1), "");
+    EXPECT_EQ(read_for(pty, 1, 100), "");
 
     SerialPort node(link, 115200);  // flushes what came before it
     EXPECT_EQ(pty.line_baud(), 115200u);
