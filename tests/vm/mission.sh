@@ -28,8 +28,13 @@ ugv node gps-lrf --can vcan0 --gps /tmp/lines/gps --lrf /tmp/lines/lrf --time-sc
   --quiet >/out/gps_lrf.txt 2>&1 &
 gps_lrf=$!
 say "plant $plant, master $master, compass $compass, gps_lrf $gps_lrf at time scale $k"
+# A node that died at the start leaves the plant waiting for its heartbeat:
+# stop it in time for the VM to report (the VM's own limit is 500 s).
+( sleep 400; kill -INT $plant 2>/dev/null ) &
+watchdog=$!
 wait $plant
 mission=$?
+kill $watchdog 2>/dev/null
 say "the plant ended with status $mission after $(( $(date +%s) - t0 )) s"
 kill -INT $master $compass $gps_lrf
 wait $master; s_master=$?
