@@ -58,6 +58,9 @@ QemuNodeSet::QemuNodeSet(const PilOptions& options) : options_(options) {
 QemuNodeSet::~QemuNodeSet() = default;
 
 void QemuNodeSet::start(const sim::NodeSetup& setup) {
+  if (setup.drive_frames) {
+    throw std::runtime_error("processor in the loop: the master's encoders and duties cross the PIL link, not drive frames");
+  }
   setup_ = setup;
   // The node code linked here is started too, never ticked: its schedulers are
   // the dictionary (slot, machine and state names) of the targets' tick logs.
@@ -65,8 +68,9 @@ void QemuNodeSet::start(const sim::NodeSetup& setup) {
   const can::CanPort refuse{nullptr, [](void*, const can::CanFrame&) { return false; }};
   compass::start(setup.compass_first_tick, refuse, setup.compass);
   gps_lrf::start(setup.gps_lrf_first_tick, refuse, gps_lrf::Config{});
-  master::start(setup.master_first_tick, refuse, master::Board{nullptr, [](void*) { return dead_reckoning::EncoderCounts{}; },
-                                                               [](void*, const pwm::PwmDuty&) {}},
+  master::start(setup.master_first_tick, refuse,
+                master::Board{nullptr, [](void*, dead_reckoning::EncoderCounts&) { return false; },
+                              [](void*, const pwm::PwmDuty&) {}},
                 setup.master);
 
   link::Writer cv(link::ToNode::Param);

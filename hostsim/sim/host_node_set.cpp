@@ -2,6 +2,9 @@
 // their boards.
 #include "hostsim/sim/node_set.hpp"
 
+#include <optional>
+
+#include "boards/host/plant_link.hpp"
 #include "nodes/gps_lrf/gps_lrf_node.hpp"
 
 namespace ugv::hostsim::sim {
@@ -56,15 +59,32 @@ class HostNodeSet final : public NodeSet {
     rt::install_ticklog(setup_.gps_lrf_log);
     gps_lrf::start(setup_.gps_lrf_first_tick, setup_.bus->port(setup_.gps_lrf_node), gc);
     rt::install_ticklog(setup_.master_log);
-    master::Board board{nullptr, [](void*) { return g_setup->read_encoders(); },
+    master::Board board{nullptr,
+                        [](void*, dead_reckoning::EncoderCounts& c) {
+                          c = g_setup->read_encoders();
+                          return true;
+                        },
                         [](void*, const pwm::PwmDuty& d) { g_setup->write_pwm(d); }};
+    drive_link_.reset();
+    if (setup_.drive_frames) {
+      drive_link_.emplace(setup_.bus->port(setup_.master_node));
+      drive_link_->set_tick(setup_.master_first_tick);
+      board = master::Board{&*drive_link_, &boards::host::PlantLink::read_encoders_fn,
+                            &boards::host::PlantLink::write_pwm_fn};
+    }
     master::start(setup_.master_first_tick, setup_.bus->port(setup_.master_node), board, setup_.master);
   }
 
   uint64_t compass_rx(const std::vector<uint8_t>& bytes) override { return push_bytes(compass::uart_rx(), bytes); }
   uint64_t gps_rx(const std::vector<uint8_t>& bytes) override { return push_bytes(gps_lrf::gps_rx(), bytes); }
   uint64_t lrf_rx(const std::vector<uint8_t>& bytes) override { return push_bytes(gps_lrf::lrf_rx(), bytes); }
-  void master_can_rx(const can::CanFrame& frame) override { master::can_rx().push(frame); }
+  void bus_tick(uint64_t k) override {
+    if (drive_link_) drive_link_->set_tick(setup_.master_first_tick + static_cast<uint32_t>(k));
+  }
+  void master_can_rx(const can::CanFrame& frame) override {
+    if (drive_link_ && drive_link_->take(frame)) return;
+    master::can_rx().push(frame);
+  }
 
   void run_tick(uint64_t k, bool, bool points, std::string& lrf_commands,
                 std::vector<std::pair<float, float>>& laser_hits) override {
@@ -79,6 +99,7 @@ class HostNodeSet final : public NodeSet {
     rt::install_ticklog(setup_.master_log);
     const uint32_t mt = setup_.master_first_tick + static_cast<uint32_t>(k);
     master::run_tick(mt, mt);
+    if (drive_link_) drive_link_->flush();
     if (points && master::mapper().stats().scans_mapped != mapped_seen_) {
       mapped_seen_ = master::mapper().stats().scans_mapped;
       const mapper::ScanPoints& pts = master::mapper().last_points();
@@ -141,11 +162,16 @@ class HostNodeSet final : public NodeSet {
     rt::Text out3(buf, sizeof buf);
     gps_lrf::format_status(out3);
     f.gps_lrf_status = out3.c_str();
+    if (drive_link_) {
+      f.drive_encoder_frames_lost = drive_link_->counters().encoder_lost;
+      f.drive_pwm_frames_sent = drive_link_->counters().pwm_sent;
+    }
     return f;
   }
 
  private:
   NodeSetup setup_;
+  std::optional<boards::host::PlantLink> drive_link_;
   uint32_t mapped_seen_ = 0;
 };
 

@@ -31,6 +31,9 @@ struct NodeSetup {
   std::function<void(uint32_t)> lrf_bitrate;                    // the node set the LRF line's rate
   std::function<dead_reckoning::EncoderCounts()> read_encoders;
   std::function<void(const pwm::PwmDuty&)> write_pwm;
+  // The master's encoders and duties travel as drive frames (plant_encoders,
+  // plant_pwm) over the bus instead: the loop puts a plant node on it.
+  bool drive_frames = false;
   // Where each node's trace records go.
   rt::TickLogBase* compass_log = nullptr;
   rt::TickLogBase* gps_lrf_log = nullptr;
@@ -79,6 +82,7 @@ struct NodeFinal {
   uint32_t gps_lrf_scans_sent = 0, gps_lrf_scans_refused = 0, gps_lrf_nmea_rejected = 0,
            gps_lrf_scip_errors = 0, gps_lrf_can_dropped = 0;
   std::string master_status, compass_status, gps_lrf_status;
+  uint64_t drive_encoder_frames_lost = 0, drive_pwm_frames_sent = 0;  // with drive frames
 };
 
 class NodeSet {
@@ -89,6 +93,8 @@ class NodeSet {
   virtual uint64_t compass_rx(const std::vector<uint8_t>& bytes) = 0;
   virtual uint64_t gps_rx(const std::vector<uint8_t>& bytes) = 0;
   virtual uint64_t lrf_rx(const std::vector<uint8_t>& bytes) = 0;
+  // Step 2 of the loop begins for sim tick k: the bus delivers next.
+  virtual void bus_tick(uint64_t k) { (void)k; }
   // A frame from the bus for the master, stamped with its clock (time_us).
   virtual void master_can_rx(const can::CanFrame& frame) = 0;
   // Step 3 of the loop: every node runs its tick (sim tick k). The SCIP commands

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "hostsim/scenario/scenario.hpp"
+#include "hostsim/sim/master_config.hpp"
 #include "machines/can/can_frame.hpp"
 #include "nodes/master/master_node.hpp"
 
@@ -43,6 +44,12 @@ struct SimOptions {
   bool keep_laser_hits = true;
   bool keep_can_log = true;              // every frame on the wire, for can.log
   bool keep_contours = true;             // restricted areas of the final map, for the plot
+  // The bench's wiring instead of the tank's: encoder counts and duties travel
+  // as drive frames (plant_encoders every 10 ms, plant_pwm) on the bus between
+  // the master and a plant node, through the same board code as `ugv node
+  // master` (boards/host PlantLink). The can.log then holds everything the
+  // master received, so `ugv replay` can run the master from it.
+  bool drive_frames = false;
   // Called about once a simulated second with (simulated s, time limit s).
   std::function<void(double, double)> progress;
 };
@@ -134,10 +141,5 @@ SimResult run(const scenario::Scenario& scenario, const SimOptions& options = Si
 // The same loop with another form of the nodes (hostsim/pil: firmware images on
 // emulated Cortex-M3s).
 SimResult run(const scenario::Scenario& scenario, const SimOptions& options, NodeSet& nodes);
-
-// The master's configuration for a scenario: the vehicle's calibration, the LRF's
-// mount, the site's origin, the mission and any prefed obstacles. Throws
-// std::runtime_error for a mission or prefed map larger than the master holds.
-nodes::master::Config master_config(const scenario::Scenario& scenario);
 
 }  // namespace ugv::hostsim::sim

@@ -20,7 +20,10 @@ ugv::dead_reckoning::EncoderCounts g_encoders{};
 ugv::pwm::PwmDuty g_duty{};
 bool g_duty_written = false;
 
-ugv::dead_reckoning::EncoderCounts read_encoders(void*) { return g_encoders; }
+bool read_encoders(void*, ugv::dead_reckoning::EncoderCounts& counts) {
+  counts = g_encoders;  // the host sends them every tick: always fresh
+  return true;
+}
 void write_pwm(void*, const ugv::pwm::PwmDuty& duty) {
   g_duty = duty;
   g_duty_written = true;
