@@ -6,6 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -169,3 +176,48 @@ TEST(SocketCan, ABurstArrivesInOrderWithRisingStamps) {
   EXPECT_EQ(n, kFrames);
   EXPECT_EQ(rx.counters().rx_dropped, 0u);
 }
+
+// What a CAN controller reports, injected as error frames: a raw socket may send
+// a frame with CAN_ERR_FLAG, and the kernel hands it to the sockets whose error
+// filter takes its class, as it does a controller's own report. Each class is
+// counted, none is handed on as data, and the data frame after them arrives.
+TEST(SocketCan, ErrorFramesAreCountedByClassNotHandedOn) {
+  const std::string why = SocketCan::unavailable_reason(kBus);
+  if (!why.empty()) {
+    if (std::getenv("UGV_REQUIRE_VCAN") != nullptr) FAIL() << kBus << ": " << why;
+    GTEST_SKIP() << "needs " << kBus << ": " << why << " (runs in the VM test)";
+  }
+  SocketCan rx(kBus);
+  const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  ASSERT_GE(fd, 0);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = static_cast<int>(if_nametoindex(kBus));
+  ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  auto inject = [fd](canid_t id, uint8_t data1) {
+    can_frame k{};
+    k.can_id = id;
+    k.can_dlc = CAN_ERR_DLC;
+    k.data[1] = data1;
+    return write(fd, &k, sizeof k) == static_cast<ssize_t>(sizeof k);
+  };
+  ASSERT_TRUE(inject(CAN_ERR_FLAG | CAN_ERR_BUSOFF, 0));
+  ASSERT_TRUE(inject(CAN_ERR_FLAG | CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW));
+  ASSERT_TRUE(inject(CAN_ERR_FLAG | CAN_ERR_ACK, 0));
+  ASSERT_TRUE(inject(CAN_ERR_FLAG | CAN_ERR_PROT | CAN_ERR_BUSERROR, 0));
+  SocketCan tx(kBus);
+  const can::CanFrame sent = can::make_frame(can::message(can::id::telemetry_slot));
+  ASSERT_TRUE(tx.try_send(sent));
+  can::CanFrame got;
+  int64_t t_ns = 0;
+  ASSERT_TRUE(receive_within(rx, got, t_ns));
+  EXPECT_EQ(got.id, sent.id);  // the first data frame, after the four reports
+  EXPECT_EQ(rx.counters().error_frames, 4u);
+  EXPECT_EQ(rx.counters().bus_off, 1u);
+  EXPECT_EQ(rx.counters().controller_errors, 1u);
+  EXPECT_EQ(rx.counters().no_ack, 1u);
+  EXPECT_EQ(rx.counters().bus_errors, 1u);
+  EXPECT_EQ(rx.counters().received, 1u);
+  close(fd);
+}
+
