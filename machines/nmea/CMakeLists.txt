@@ -8,8 +8,7 @@ ugv_component(ugv_nmea PORTABLE MACHINES
   PORTABLE_TESTS
     tests/nmea/nmea_fields_test.cpp
     tests/nmea/nmea_parser_test.cpp
-  BENCHMARKS tests/bench/nmea_bench.cpp
-  FUZZERS tests/fuzz/nmea_fuzz.cpp)
+  BENCHMARKS tests/bench/nmea_bench.cpp)
 
 # JSON lines for `ugv parse nmea` (host only; the code lives in tools/nmea so
 # that machines/ holds target code alone).
@@ -20,7 +19,8 @@ ugv_component(ugv_nmea_host
   DEPENDS ugv_nmea
   TESTS
     tests/nmea/nmea_json_test.cpp
-    tests/nmea/nmea_cli_test.cpp)
+    tests/nmea/nmea_cli_test.cpp
+  FUZZERS tests/fuzz/nmea_fuzz.cpp)
 if(TARGET ugv_nmea_host)
   # tools/parse_command.cpp offers `parse nmea` only when this library is linked.
   target_compile_definitions(ugv_nmea_host INTERFACE UGV_HAVE_NMEA_JSON=1)
