@@ -331,13 +331,7 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
       bauds.clear();
       lrf_command_line.deliver(t + kTickNs, bytes, &bauds);
       std::string got;
-      for (size_t i = 0; i < bytes.size(); ++i) {
-        if (bauds[i] != w.lrf.baud()) {
-          ++command_framing_errors;
-          continue;
-        }
-        got.push_back(static_cast<char>(bytes[i]));
-      }
+      command_framing_errors += sensors::take_at_baud(bytes, bauds, w.lrf.baud(), got);
       if (!got.empty()) w.lrf.receive(got, t + kTickNs);
     }
     // 5. the world

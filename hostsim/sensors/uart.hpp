@@ -59,6 +59,23 @@ class UartTx {
   uint64_t bytes_sent_ = 0;
 };
 
+// What a receiver set to `baud` takes of bytes delivered with their senders'
+// rates: a byte sent at another rate is a framing error, not data. Appends the
+// bytes taken to `out`; returns the framing errors.
+template <class Out>
+uint64_t take_at_baud(const std::vector<uint8_t>& bytes, const std::vector<uint32_t>& bauds, uint32_t baud,
+                      Out& out) {
+  uint64_t errors = 0;
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    if (bauds[i] != baud) {
+      ++errors;
+      continue;
+    }
+    out.push_back(static_cast<typename Out::value_type>(bytes[i]));
+  }
+  return errors;
+}
+
 // A serial device as a node's board sees it.
 class SerialDevice {
  public:

@@ -220,14 +220,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     bauds.clear();
     w.lrf.poll(t, bytes, bauds);
     lrf_bytes.clear();
-    for (size_t i = 0; i < bytes.size(); ++i) {
-      // A byte sent at another rate than the UART's is a framing error, not data.
-      if (bauds[i] != g_loop.lrf_uart_baud) {
-        ++g_loop.lrf_framing_errors;
-        continue;
-      }
-      lrf_bytes.push_back(bytes[i]);
-    }
+    g_loop.lrf_framing_errors += sensors::take_at_baud(bytes, bauds, g_loop.lrf_uart_baud, lrf_bytes);
     lrf_lost += nodes.lrf_rx(lrf_bytes);
     // 2. the bus
     nodes.bus_tick(k);
@@ -243,13 +236,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
       bauds.clear();
       lrf_command_line.deliver(t + kTickNs, bytes, &bauds);
       std::string got;
-      for (size_t i = 0; i < bytes.size(); ++i) {
-        if (bauds[i] != w.lrf.baud()) {
-          ++g_loop.command_framing_errors;
-          continue;
-        }
-        got.push_back(static_cast<char>(bytes[i]));
-      }
+      g_loop.command_framing_errors += sensors::take_at_baud(bytes, bauds, w.lrf.baud(), got);
       if (!got.empty()) w.lrf.receive(got, t + kTickNs);
     }
     // 4. the world
