@@ -104,7 +104,7 @@ class HostNodeSet final : public NodeSet {
       mapped_seen_ = master::mapper().stats().scans_mapped;
       const mapper::ScanPoints& pts = master::mapper().last_points();
       for (uint16_t i = 0; i < pts.count; ++i) {
-        if (pts.is_valid(i)) laser_hits.emplace_back(pts.x_m[i], pts.y_m[i]);
+        if (pts.is_valid(i)) laser_hits.emplace_back(pts.x_m(i), pts.y_m(i));
       }
     }
   }

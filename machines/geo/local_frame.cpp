@@ -12,6 +12,69 @@ GeoStatus LocalFrame::set_origin(double lat_deg, double lon_deg) {
   cos_gamma_ = std::cos(u.convergence_rad);
   sin_gamma_ = std::sin(u.convergence_rad);
   has_origin_ = true;
+  lat0_deg_ = lat_deg;
+  lon0_deg_ = lon_deg;
+  // Central differences over h = 0.001 deg (~110 m): the truncation error of
+  // the first derivatives is h²/6 of the third (~1e-7 m at kNearDeg), the
+  // rounding of the grid coordinates (~1e-10 m) over h² stays under 1e-8 m.
+  near_ok_ = false;
+  constexpr double h = 0.001;
+  // Each sample at (lat0 + i h, lon0 + j h), i, j in {-1, 0, 1}, is added into
+  // the differences as it comes (the samples are not kept: this runs on the
+  // node's stack).
+  Eigen::Vector2d d_p = Eigen::Vector2d::Zero(), d_l = Eigen::Vector2d::Zero();
+  Eigen::Vector2d d_pp = Eigen::Vector2d::Zero(), d_ll = Eigen::Vector2d::Zero();
+  Eigen::Vector2d d_pl = Eigen::Vector2d::Zero();
+  for (int i = -1; i <= 1; ++i) {
+    for (int j = -1; j <= 1; ++j) {
+      if (i != 0 && j != 0) {
+        Eigen::Vector2d f;
+        if (to_nf(lat_deg + i * h, lon_deg + j * h, f) != GeoStatus::Ok) return GeoStatus::Ok;
+        d_pl += (i * j) * f;
+      } else if (i != 0 || j != 0) {
+        Eigen::Vector2d f;
+        if (to_nf(lat_deg + i * h, lon_deg + j * h, f) != GeoStatus::Ok) return GeoStatus::Ok;
+        if (i != 0) {
+          d_p += i * f;
+          d_pp += f;
+        } else {
+          d_l += j * f;
+          d_ll += f;
+        }
+      }  // the origin itself maps to (0, 0)
+    }
+  }
+  d_p /= 2.0 * h;
+  d_l /= 2.0 * h;
+  d_pp /= h * h;
+  d_ll /= h * h;
+  d_pl /= 4.0 * h * h;
+  x_p_ = d_p.x();
+  y_p_ = d_p.y();
+  x_l_ = d_l.x();
+  y_l_ = d_l.y();
+  x_pp_ = d_pp.x();
+  y_pp_ = d_pp.y();
+  x_ll_ = d_ll.x();
+  y_ll_ = d_ll.y();
+  x_pl_ = d_pl.x();
+  y_pl_ = d_pl.y();
+  near_ok_ = true;
+  return GeoStatus::Ok;
+}
+
+GeoStatus LocalFrame::to_nf_near(double lat_deg, double lon_deg, Eigen::Vector2d& p_nf_m) const {
+  if (!has_origin_) return GeoStatus::NoOrigin;
+  const double p = lat_deg - lat0_deg_;
+  const double l = lon_deg - lon0_deg_;
+  if (!near_ok_ || !(p > -kNearDeg && p < kNearDeg && l > -kNearDeg && l < kNearDeg)) {
+    return to_nf(lat_deg, lon_deg, p_nf_m);
+  }
+  const double pp = 0.5 * p * p;
+  const double pl = p * l;
+  const double ll = 0.5 * l * l;
+  p_nf_m = Eigen::Vector2d(x_p_ * p + x_l_ * l + x_pp_ * pp + x_pl_ * pl + x_ll_ * ll,
+                           y_p_ * p + y_l_ * l + y_pp_ * pp + y_pl_ * pl + y_ll_ * ll);
   return GeoStatus::Ok;
 }
 

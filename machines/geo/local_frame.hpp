@@ -46,6 +46,15 @@ class LocalFrame {
 
   // WGS84 -> NF (X north, Y east, metres).
   GeoStatus to_nf(double lat_deg, double lon_deg, Eigen::Vector2d& p_nf_m) const;
+  // WGS84 -> NF by the second-order Taylor expansion of to_nf about the origin
+  // (its derivatives taken once, by central differences, in set_origin), where
+  // the point is within kNearDeg of the origin in latitude and longitude, and
+  // by to_nf beyond. The third-order terms are of the order R·Δ³ (Δ the angular
+  // distance): ~10 µm at 1 km (the tests measure it). A projection's series
+  // costs ~100 000 instructions on a Cortex-M3 in software double; this is a
+  // few dozen operations, which is what a GPS fix ten times a second affords.
+  static constexpr double kNearDeg = 0.01;
+  GeoStatus to_nf_near(double lat_deg, double lon_deg, Eigen::Vector2d& p_nf_m) const;
   // NF -> WGS84 (exact inverse of to_nf, to rounding).
   GeoStatus to_geodetic(const Eigen::Vector2d& p_nf_m, double& lat_deg, double& lon_deg) const;
 
@@ -59,6 +68,13 @@ class LocalFrame {
   double cos_gamma_ = 1.0;
   double sin_gamma_ = 0.0;
   bool has_origin_ = false;
+  // The expansion of to_nf at the origin, per degree: X and Y's first and
+  // second derivatives in latitude (p) and longitude (l).
+  double lat0_deg_ = 0.0;
+  double lon0_deg_ = 0.0;
+  double x_p_ = 0.0, x_l_ = 0.0, x_pp_ = 0.0, x_pl_ = 0.0, x_ll_ = 0.0;
+  double y_p_ = 0.0, y_l_ = 0.0, y_pp_ = 0.0, y_pl_ = 0.0, y_ll_ = 0.0;
+  bool near_ok_ = false;
 };
 
 }  // namespace ugv::geo

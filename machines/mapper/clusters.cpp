@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/Core>
 
@@ -33,10 +32,24 @@ uint16_t segment_scan(const Scan& scan, const ScanPoints& points, const SegmentC
   bool open = false;
   Segment cur{0, 0, 0};
   uint16_t prev = 0;
-  // sin(dphi)/sin(lambda - dphi) for returns next to each other, the common case.
+  // The threshold in integers: D_max = r_prev * factor + 3 sigma_r, the factor
+  // sin(dphi)/sin(lambda - dphi) in Q16, computed once a scan for neighbours and
+  // on demand (then kept) for returns further apart. D_max is capped at 10 m,
+  // more than any two returns can be apart, so its square stays in int64.
   const double step_rad = kStepRad * scan.cluster_count;
-  const double adjacent_factor =
-      step_rad < config.lambda_rad ? std::sin(step_rad) / std::sin(config.lambda_rad - step_rad) : -1.0;
+  constexpr uint16_t kGaps = 64;
+  int32_t factor_q16[kGaps + 1] = {};  // 0: not computed yet
+  auto factor_of = [&](uint16_t gap) -> int32_t {
+    if (gap <= kGaps && factor_q16[gap] != 0) return factor_q16[gap];
+    const double dphi = gap * step_rad;
+    double f = std::sin(dphi) / std::sin(config.lambda_rad - dphi);
+    if (f > 1000.0) f = 1000.0;
+    const int32_t q = static_cast<int32_t>(f * 65536.0) + 1;  // never 0
+    if (gap <= kGaps) factor_q16[gap] = q;
+    return q;
+  };
+  const int64_t noise_um = static_cast<int64_t>(3.0 * config.sigma_r_m * 1e6 + 0.5);
+  constexpr int64_t kMaxDistanceUm = 10000000;
   auto close = [&]() {
     if (!open) return;
     open = false;
@@ -51,17 +64,12 @@ uint16_t segment_scan(const Scan& scan, const ScanPoints& points, const SegmentC
     if (!points.is_valid(i)) continue;
     if (open) {
       const uint16_t gap = static_cast<uint16_t>(i - prev);
-      const double dphi = gap * step_rad;
       bool joined = false;
-      if (dphi < config.lambda_rad) {
-        const double factor = gap == 1 ? adjacent_factor
-                                       : std::sin(dphi) / std::sin(config.lambda_rad - dphi);
-        const double r_prev_m = scan.range_mm[prev] * 1e-3;
-        const double d_max = r_prev_m * factor + 3.0 * config.sigma_r_m;
-        // Squared: a square root per return is a large share of a scan's cost on
-        // a processor without floating-point hardware.
-        const double dx = static_cast<double>(points.x_m[i]) - points.x_m[prev];
-        const double dy = static_cast<double>(points.y_m[i]) - points.y_m[prev];
+      if (gap * step_rad < config.lambda_rad) {
+        int64_t d_max = ((static_cast<int64_t>(scan.range_mm[prev]) * 1000 * factor_of(gap)) >> 16) + noise_um;
+        if (d_max > kMaxDistanceUm) d_max = kMaxDistanceUm;
+        const int64_t dx = static_cast<int64_t>(points.x_um[i]) - points.x_um[prev];
+        const int64_t dy = static_cast<int64_t>(points.y_um[i]) - points.y_um[prev];
         joined = dx * dx + dy * dy <= d_max * d_max;
       }
       if (joined) {
@@ -81,6 +89,36 @@ uint16_t segment_scan(const Scan& scan, const ScanPoints& points, const SegmentC
   return n;
 }
 
+// The hyperaccurate algebraic fit of Al-Sharadqah & Chernov (2009, "Error
+// analysis for circle fitting algorithms"), from the points' moments.
+//
+// A circle is A z + B x + C y + D = 0 with z = x^2 + y^2. With the points
+// centred on their centroid and M the mean of Z Z^T, Z = (z, x, y, 1), the fit
+// takes the eigenvector of M A = eta N A of the smallest eta >= 0, where the
+// constraint matrix of the "hyper" fit is (Mz the mean z)
+//   N = [[8 Mz, 0, 0, 2], [0, 1, 0, 0], [0, 0, 1, 0], [2, 0, 0, 0]].
+// Expanding det(M - eta N) along its last row gives (our derivation)
+//   -det = 4 eta^4 + A2 eta^2 + A1 eta + A0,
+//   A2 = 4 Cxy - 3 Mz^2 - Mzz,  A1 = Vz Mz + 4 Cxy Mz - Mxz^2 - Myz^2,
+//   A0 = Mxz^2 Myy + Myz^2 Mxx - 2 Mxz Myz Mxy - Vz Cxy,
+// with Cxy = Mxx Myy - Mxy^2 and Vz = Mzz - Mz^2, whose root nearest 0 Newton
+// finds from eta = 0. Rows 2-4 of (M - eta N) A = 0 then give the centre
+//   Xc = (Mxz (Myy - eta) - Myz Mxy) / 2 Det,  Yc = (Myz (Mxx - eta) - Mxz Mxy) / 2 Det,
+//   Det = eta^2 - eta Mz + Cxy,  R^2 = Xc^2 + Yc^2 + Mz - 2 eta.
+// eta = 0 is Kasa's fit (kept for comparison). Unlike Kasa, the fit has no
+// essential bias: on the short arc of a cylinder's near side its centre and
+// radius are as good as a geometric fit's, and it costs one pass over the
+// points (a few integer products each) instead of a pass per Gauss-Newton
+// iteration with a square root and divisions per point.
+//
+// The residual and the covariance come from the same moments: with
+// w_i = d_i^2 - R^2 = z_i - 2 Xc x_i - 2 Yc y_i + K, K = Xc^2 + Yc^2 - R^2,
+//   mean w^2 = Mzz + 4 Xc^2 Mxx + 4 Yc^2 Myy + 8 Xc Yc Mxy - 4 Xc Mxz - 4 Yc Myz + 2 K Mz + K^2,
+// and the geometric residual d_i - R = w_i / (d_i + R) ~ w_i / 2R; the
+// Jacobian of d_i - R in (Xc, Yc, R), (-(x_i - Xc)/d_i, -(y_i - Yc)/d_i, -1) with
+// d_i ~ R, sums to
+//   J^T J / n = [[(Mxx + Xc^2)/R^2, (Mxy + Xc Yc)/R^2, -Xc/R],
+//                [(Mxy + Xc Yc)/R^2, (Myy + Yc^2)/R^2, -Yc/R], [-Xc/R, -Yc/R, 1]].
 FitStatus fit_circle(const ScanPoints& points, uint16_t first, uint16_t last, double sensor_x_m,
                      double sensor_y_m, const FitConfig& config, CircleFit& out) {
   out = CircleFit{};
@@ -97,131 +135,123 @@ FitStatus fit_circle(const ScanPoints& points, uint16_t first, uint16_t last, do
     take = static_cast<uint16_t>(take + 1u == stride ? 0u : take + 1u);
     return use;
   };
-  // Work relative to the centroid: the sums of squares stay well conditioned far
-  // from the NF origin.
-  double mx = 0.0;
-  double my = 0.0;
+  int64_t sx = 0;
+  int64_t sy = 0;
   uint16_t n = 0;
   take = 0;
   for (uint16_t i = first; i <= last; ++i) {
     if (!used(i)) continue;
-    mx += points.x_m[i];
-    my += points.y_m[i];
+    sx += points.x_um[i];
+    sy += points.y_um[i];
     ++n;
   }
   out.points = n;
   if (n < 3) return FitStatus::TooFew;
-  mx /= n;
-  my /= n;
+  // The centroid to the micrometre: the moments are taken about it (the
+  // rounding leaves the data off-centre by under 0.5 um, nothing to the fit).
+  const int32_t cx_um = static_cast<int32_t>(sx >= 0 ? (sx + n / 2) / n : -((-sx + n / 2) / n));
+  const int32_t cy_um = static_cast<int32_t>(sy >= 0 ? (sy + n / 2) / n : -((-sy + n / 2) / n));
 
-  // Kasa: minimise sum (u^2 + v^2 + D u + E v + F)^2, linear in (D, E, F).
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  double spread = 0.0;
+  // Second moments exactly in integers (um^2), the third and fourth in double.
+  int64_t sxx = 0, syy = 0, sxy = 0;
+  double sxz = 0.0, syz = 0.0, szz = 0.0;
   take = 0;
   for (uint16_t i = first; i <= last; ++i) {
     if (!used(i)) continue;
-    const double u = points.x_m[i] - mx;
-    const double v = points.y_m[i] - my;
-    const Eigen::Vector3d row(u, v, 1.0);
-    A.noalias() += row * row.transpose();
-    b -= row * (u * u + v * v);
-    spread += u * u + v * v;
+    const int32_t x = points.x_um[i] - cx_um;
+    const int32_t y = points.y_um[i] - cy_um;
+    const int64_t xx = static_cast<int64_t>(x) * x;
+    const int64_t yy = static_cast<int64_t>(y) * y;
+    sxx += xx;
+    syy += yy;
+    sxy += static_cast<int64_t>(x) * y;
+    const double z = static_cast<double>(xx + yy);
+    sxz += x * z;
+    syz += y * z;
+    szz += z * z;
   }
-  spread /= n;  // mean square distance from the centroid
-  if (!(spread > 1e-12)) return FitStatus::Degenerate;
-  const Eigen::LDLT<Eigen::Matrix3d> kasa(A);
-  const Eigen::Vector3d d_pivots = kasa.vectorD().cwiseAbs();
-  // Collinear points leave one direction of (D, E) unconstrained.
-  if (kasa.info() != Eigen::Success || d_pivots.minCoeff() <= 1e-9 * d_pivots.maxCoeff()) {
-    return FitStatus::Degenerate;
-  }
-  const Eigen::Vector3d def = kasa.solve(b);
-  double a = -0.5 * def(0);
-  double c = -0.5 * def(1);
-  const double r2 = a * a + c * c - def(2);
-  if (!(r2 > 0.0)) return FitStatus::Degenerate;
-  double r = std::sqrt(r2);
-  out.kasa_x_m = mx + a;
-  out.kasa_y_m = my + c;
-  out.kasa_r_m = r;
-  // A wall gives a large Kasa circle. Kasa underestimates the radius of a short
-  // noisy arc, never overestimates it threefold, so a Kasa radius three times
-  // the largest obstacle is a wall without the cost of the geometric fit.
-  if (r > 3.0 * config.max_radius_m) return FitStatus::TooLarge;
+  const double inv_n = 1.0 / n;
+  const double mxx = static_cast<double>(sxx) * 1e-12 * inv_n;
+  const double myy = static_cast<double>(syy) * 1e-12 * inv_n;
+  const double mxy = static_cast<double>(sxy) * 1e-12 * inv_n;
+  const double mxz = sxz * 1e-18 * inv_n;
+  const double myz = syz * 1e-18 * inv_n;
+  const double mzz = szz * 1e-24 * inv_n;
+  const double mz = mxx + myy;  // mean square distance from the centroid
+  if (!(mz > 1e-12)) return FitStatus::Degenerate;
+  const double cov = mxx * myy - mxy * mxy;
+  // Collinear points leave the centre unconstrained along the line.
+  if (!(cov > 1e-9 * mz * mz)) return FitStatus::Degenerate;
+  const double var_z = mzz - mz * mz;
+  const double cx_m = cx_um * 1e-6;  // the centroid relative to the points' origin
+  const double cy_m = cy_um * 1e-6;
 
-  // Gauss-Newton on the geometric residuals e_i = |p_i - c| - R.
-  auto cost = [&](double ca, double cc, double cr) {
-    double s = 0.0;
-    take = 0;
-    for (uint16_t i = first; i <= last; ++i) {
-      if (!used(i)) continue;
-      const double e = hypot2(points.x_m[i] - mx - ca, points.y_m[i] - my - cc) - cr;
-      s += e * e;
-    }
-    return s;
-  };
-  double sse = cost(a, c, r);
-  Eigen::Matrix3d JtJ = Eigen::Matrix3d::Identity();
+  const double kasa_x = (mxz * myy - myz * mxy) / (2.0 * cov);
+  const double kasa_y = (myz * mxx - mxz * mxy) / (2.0 * cov);
+  const double kasa_r = std::sqrt(kasa_x * kasa_x + kasa_y * kasa_y + mz);
+  out.kasa_x_m = points.sensor_x_m + cx_m + kasa_x;
+  out.kasa_y_m = points.sensor_y_m + cy_m + kasa_y;
+  out.kasa_r_m = kasa_r;
+  // A wall gives a large circle. Kasa underestimates the radius of a short
+  // noisy arc, never overestimates it threefold, so a Kasa radius three times
+  // the largest obstacle is a wall already.
+  if (kasa_r > 3.0 * config.max_radius_m) return FitStatus::TooLarge;
+
+  const double a2 = 4.0 * cov - 3.0 * mz * mz - mzz;
+  const double a1 = var_z * mz + 4.0 * cov * mz - mxz * mxz - myz * myz;
+  const double a0 = mxz * mxz * myy + myz * myz * mxx - 2.0 * mxz * myz * mxy - var_z * cov;
+  double eta = 0.0;
+  double q = a0;
   uint8_t it = 0;
   for (; it < config.iterations; ++it) {
-    JtJ.setZero();
-    Eigen::Vector3d Jte = Eigen::Vector3d::Zero();
-    take = 0;
-    for (uint16_t i = first; i <= last; ++i) {
-      if (!used(i)) continue;
-      const double du = points.x_m[i] - mx - a;
-      const double dv = points.y_m[i] - my - c;
-      const double dist = hypot2(du, dv);
-      if (dist < 1e-12) continue;  // a point on the centre has no direction
-      const Eigen::Vector3d J(-du / dist, -dv / dist, -1.0);
-      JtJ.noalias() += J * J.transpose();
-      Jte += J * (dist - r);
-    }
-    const Eigen::LDLT<Eigen::Matrix3d> gn(JtJ);
-    const Eigen::Vector3d piv = gn.vectorD().cwiseAbs();
-    if (gn.info() != Eigen::Success || piv.minCoeff() <= 1e-12 * piv.maxCoeff()) break;
-    Eigen::Vector3d step = -gn.solve(Jte);
-    // Halve the step until the cost does not rise (a few times at most).
-    double next = cost(a + step(0), c + step(1), r + step(2));
-    for (int h = 0; h < 8 && next > sse; ++h) {
-      step *= 0.5;
-      next = cost(a + step(0), c + step(1), r + step(2));
-    }
-    if (next > sse) break;
-    a += step(0);
-    c += step(1);
-    r += step(2);
-    sse = next;
-    if (step.norm() < 1e-7) {
-      ++it;
-      break;
-    }
+    const double dq = a1 + eta * (2.0 * a2 + 16.0 * eta * eta);
+    const double next = eta - q / dq;
+    if (next == eta || !std::isfinite(next)) break;
+    const double q_next = a0 + next * (a1 + next * (a2 + 4.0 * next * next));
+    if (std::fabs(q_next) >= std::fabs(q)) break;
+    eta = next;
+    q = q_next;
   }
   out.iterations = it;
-  if (r < 0.0) r = -r;  // (c, -R) describes the same circle
-  out.x_m = mx + a;
-  out.y_m = my + c;
+  const double det = eta * eta - eta * mz + cov;
+  const double xc = (mxz * (myy - eta) - myz * mxy) / (2.0 * det);
+  const double yc = (myz * (mxx - eta) - mxz * mxy) / (2.0 * det);
+  const double r2 = xc * xc + yc * yc + mz - 2.0 * eta;
+  if (!(r2 > 0.0) || !std::isfinite(r2)) return FitStatus::Degenerate;
+  const double r = std::sqrt(r2);
+  out.x_m = points.sensor_x_m + cx_m + xc;
+  out.y_m = points.sensor_y_m + cy_m + yc;
   out.r_m = r;
+
+  const double k = xc * xc + yc * yc - r2;
+  double mean_w2 = mzz + 4.0 * xc * xc * mxx + 4.0 * yc * yc * myy + 8.0 * xc * yc * mxy -
+                   4.0 * xc * mxz - 4.0 * yc * myz + 2.0 * k * mz + k * k;
+  if (mean_w2 < 0.0) mean_w2 = 0.0;  // rounding of a perfect fit
+  const double sse = n * mean_w2 / (4.0 * r2);
   out.rms_m = std::sqrt(sse / n);
   // Covariance s^2 (J^T J)^-1, the residual scale floored by the sensor noise so
   // a lucky near-perfect fit of few points is not taken as certain.
   const double dof = n > 3 ? static_cast<double>(n - 3) : 1.0;
   double s2 = sse / dof;
   if (s2 < config.sigma_r_m * config.sigma_r_m) s2 = config.sigma_r_m * config.sigma_r_m;
-  // 3x3 closed-form inverse (J^T J was checked positive definite above).
-  const Eigen::Matrix3d C = JtJ.inverse() * s2;
+  Eigen::Matrix3d jtj;
+  jtj << (mxx + xc * xc) / r2, (mxy + xc * yc) / r2, -xc / r,
+         (mxy + xc * yc) / r2, (myy + yc * yc) / r2, -yc / r,
+         -xc / r, -yc / r, 1.0;
+  jtj *= n;
+  const Eigen::Matrix3d C = jtj.inverse() * s2;
   out.var_centre_m2 = 0.5 * (C(0, 0) + C(1, 1));
   out.var_radius_m2 = C(2, 2);
   if (!std::isfinite(out.var_centre_m2) || !std::isfinite(out.var_radius_m2) ||
-      !std::isfinite(r)) {
+      !(out.var_centre_m2 > 0.0) || !(out.var_radius_m2 > 0.0)) {
     return FitStatus::Degenerate;
   }
   if (r > config.max_radius_m) return FitStatus::TooLarge;
   // The sensor sees the near side of a cylinder: its centre lies beyond the
   // points. A circle bulging away from the sensor is a concave wall or a corner.
   const double to_centre = hypot2(out.x_m - sensor_x_m, out.y_m - sensor_y_m);
-  const double to_points = hypot2(mx - sensor_x_m, my - sensor_y_m);
+  const double to_points =
+      hypot2(points.sensor_x_m + cx_m - sensor_x_m, points.sensor_y_m + cy_m - sensor_y_m);
   if (to_centre <= to_points) return FitStatus::Concave;
   if (out.rms_m > config.max_rms_m) return FitStatus::PoorFit;
   return FitStatus::Ok;
@@ -235,39 +265,44 @@ uint16_t wall_pieces(const ScanPoints& points, const Segment& seg, double piece_
                      Observation* out, uint16_t capacity, uint16_t& dropped) {
   uint16_t n = 0;
   uint16_t i = seg.first;
+  const int64_t piece_um = static_cast<int64_t>(piece_m * 1e6);
+  const int64_t piece2 = piece_um * piece_um;
   while (i <= seg.last) {
     if (!points.is_valid(i)) {
       ++i;
       continue;
     }
-    const double x0 = points.x_m[i];
-    const double y0 = points.y_m[i];
-    uint16_t j = i;
+    const int32_t x0 = points.x_um[i];
+    const int32_t y0 = points.y_um[i];
     uint16_t end = i;
-    double sx = 0.0;
-    double sy = 0.0;
-    uint16_t k = 0;
-    for (; j <= seg.last; ++j) {
+    int64_t sx = 0;
+    int64_t sy = 0;
+    int32_t k = 0;
+    for (uint16_t j = i; j <= seg.last; ++j) {
       if (!points.is_valid(j)) continue;
-      if (hypot2(points.x_m[j] - x0, points.y_m[j] - y0) > piece_m) break;
-      sx += points.x_m[j];
-      sy += points.y_m[j];
+      const int64_t dx = static_cast<int64_t>(points.x_um[j]) - x0;
+      const int64_t dy = static_cast<int64_t>(points.y_um[j]) - y0;
+      if (dx * dx + dy * dy > piece2) break;
+      sx += points.x_um[j];
+      sy += points.y_um[j];
       ++k;
       end = j;
     }
-    const double cx = sx / k;
-    const double cy = sy / k;
-    double r = 0.0;
+    const int32_t cx = static_cast<int32_t>(sx / k);
+    const int32_t cy = static_cast<int32_t>(sy / k);
+    int64_t r2 = 0;
     for (uint16_t m = i; m <= end; ++m) {
       if (!points.is_valid(m)) continue;
-      const double d = hypot2(points.x_m[m] - cx, points.y_m[m] - cy);
-      if (d > r) r = d;
+      const int64_t dx = static_cast<int64_t>(points.x_um[m]) - cx;
+      const int64_t dy = static_cast<int64_t>(points.y_um[m]) - cy;
+      if (dx * dx + dy * dy > r2) r2 = dx * dx + dy * dy;
     }
     if (n < capacity) {
       // A piece is only as well placed as the chunking of the wall into pieces,
       // which changes with the viewpoint: a quarter of a piece.
       const double sd = 0.25 * piece_m;
-      out[n++] = make_observation(cx, cy, r, sd * sd, sd * sd, true);
+      out[n++] = make_observation(points.sensor_x_m + cx * 1e-6, points.sensor_y_m + cy * 1e-6,
+                                  std::sqrt(static_cast<double>(r2)) * 1e-6, sd * sd, sd * sd, true);
     } else {
       ++dropped;
     }
@@ -355,8 +390,8 @@ uint16_t growing_circles(const ScanPoints& points, const GrowingConfig& config,
   if (capacity == 0) return 0;
   for (uint16_t i = 0; i < points.count; ++i) {
     if (!points.is_valid(i)) continue;
-    const double px = points.x_m[i];
-    const double py = points.y_m[i];
+    const double px = points.x_m(i);
+    const double py = points.y_m(i);
     uint16_t best = UINT16_MAX;
     double best_gap = 0.0;
     for (uint16_t k = 0; k < n; ++k) {

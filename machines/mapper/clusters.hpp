@@ -8,12 +8,14 @@
 //    the distance two returns dphi apart would have on a surface seen at the
 //    grazing angle lambda, plus the range noise: it grows with range and with
 //    the angle between the returns (a dropped return in between doubles dphi).
-//    Each cluster gets a circle: algebraic least squares (Kasa) for a start, then
-//    Gauss-Newton on the geometric distances |p - c| - R. Kasa alone is biased
-//    towards small circles on a short noisy arc (the near side of a cylinder);
-//    the geometric fit is not. A cluster that is not a plausible cylinder (too
-//    large a radius, centre in front of its own points, poor residual, or
-//    collinear) is a wall: it becomes a row of small circles along it.
+//    Each cluster gets a circle: the hyperaccurate algebraic fit of
+//    Al-Sharadqah & Chernov (2009), from the points' moments in one pass (the
+//    derivation is at fit_circle). Kasa's algebraic fit, the same formulas at
+//    eta = 0, is biased towards small circles on a short noisy arc (the near
+//    side of a cylinder); the hyper fit has no essential bias. A cluster that
+//    is not a plausible cylinder (too large a radius, centre in front of its
+//    own points, poor residual, or collinear) is a wall: it becomes a row of
+//    small circles along it.
 //
 // 2. The thesis's growing circles (§5.3.2.1), for comparison: each point joins
 //    the nearest circle whose boundary is within C_r of it, and the circle grows
@@ -62,7 +64,7 @@ struct FitConfig {
   double max_radius_m = 0.5;
   double max_rms_m = 0.03;
   double sigma_r_m = 0.01;  // floor of the residual scale in the covariance
-  uint8_t iterations = 10;
+  uint8_t iterations = 20;  // Newton steps on the fit's characteristic polynomial
   // A cluster with more valid points is fitted on every k-th one (k the
   // smallest that keeps at most this many): a 0.127 m cylinder at 0.3 m has
   // 140 returns, and the fit's cost, not its accuracy, grows with them.

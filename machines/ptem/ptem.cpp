@@ -50,7 +50,7 @@ double boundary_radius_m(double sigma2_m2, double f_r) {
 // [2 ln k - 1, -1] (q(2 ln k - 1) = ln(1 + 2a) - a - 1 < 0 for a = -ln k >= 1)
 // and found by Newton's method kept inside the bracket (bisection when a step
 // would leave it; Newton alone stalls at the double root k = 1/e).
-SolveStatus solve_sigma2(double rho_m, double f_r, double& sigma2_m2) {
+SolveStatus solve_sigma2(double rho_m, double f_r, double& sigma2_m2, double hint_sigma2_m2) {
   if (!(rho_m > 0.0) || !(f_r > 0.0) || !std::isfinite(rho_m) || !std::isfinite(f_r)) {
     return SolveStatus::BadInput;
   }
@@ -61,7 +61,9 @@ SolveStatus solve_sigma2(double rho_m, double f_r, double& sigma2_m2) {
   double lo = 2.0 * ln_k - 1.0;
   double hi = -1.0;
   // Start from the asymptote of W_-1 for small k, clamped into the bracket.
-  double L = ln_k - std::log(-ln_k < 1.0 ? 1.0 : -ln_k);
+  // or from a nearby solution (the same obstacle's last one: a step or two).
+  double L = hint_sigma2_m2 > 0.0 ? std::log(2.0 * kPi * f_r * hint_sigma2_m2)
+                                  : ln_k - std::log(-ln_k < 1.0 ? 1.0 : -ln_k);
   if (!(L > lo && L < hi)) L = 0.5 * (lo + hi);
   for (int i = 0; i < 200; ++i) {
     const double q = L + std::log(-L) - ln_k;
@@ -85,13 +87,23 @@ SolveStatus solve_sigma2(double rho_m, double f_r, double& sigma2_m2) {
 AddStatus Ptem::add(const Eigen::Vector2d& mu_nf_m, double rho_m) {
   if (!std::isfinite(mu_nf_m.x()) || !std::isfinite(mu_nf_m.y())) return AddStatus::BadInput;
   double s = 0.0;
-  switch (solve_sigma2(rho_m, f_r_, s)) {
+  // The map is rebuilt from the tracks every scan, mostly with the radii it
+  // had: the slot's last Gaussian is reused when its radius is the same, and
+  // starts the solver when it is not (clear() leaves the slots as they were).
+  const bool had = count_ < filled_;
+  const Gaussian& last = g_[count_ < kCapacity ? count_ : kCapacity - 1];
+  const SolveStatus solved = had && last.rho_m == rho_m && std::isfinite(rho_m)
+                                 ? SolveStatus::Ok
+                                 : solve_sigma2(rho_m, f_r_, s, had ? last.sigma2_m2 : 0.0);
+  if (had && last.rho_m == rho_m) s = last.sigma2_m2;
+  switch (solved) {
     case SolveStatus::Ok: break;
     case SolveStatus::NoSolution: return AddStatus::NoSolution;
     case SolveStatus::BadInput: return AddStatus::BadInput;
   }
   if (count_ == kCapacity) return AddStatus::Full;
   Gaussian& g = g_[count_++];
+  if (count_ > filled_) filled_ = count_;
   g.mu_x_m = mu_nf_m.x();
   g.mu_y_m = mu_nf_m.y();
   g.sigma2_m2 = s;

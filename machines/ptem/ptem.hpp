@@ -32,7 +32,8 @@ const char* solve_status_name(SolveStatus s);
 double max_boundary_radius_m(double f_r);
 
 // Solves rho^2 = 2 s ln(1/(2 pi s f_r)) for the smaller root s = sigma^2.
-SolveStatus solve_sigma2(double rho_m, double f_r, double& sigma2_m2);
+// hint_sigma2_m2 > 0: a nearby solution to start from.
+SolveStatus solve_sigma2(double rho_m, double f_r, double& sigma2_m2, double hint_sigma2_m2 = 0.0);
 
 // The forward relation: where one Gaussian of variance s crosses f_r (0 when its
 // peak 1/(2 pi s) is below f_r).
@@ -74,6 +75,7 @@ class Ptem final : public guidance::ThreatField {
   Gaussian g_[kCapacity] = {};
   double f_r_;
   uint8_t count_ = 0;
+  uint8_t filled_ = 0;  // slots written since construction
 };
 
 }  // namespace ugv::ptem

@@ -58,6 +58,9 @@ void GpsInput::complete(uint8_t quality) {
       ++counters_.before_origin;
       return;
     }
+    // Once: the origin's projection and the frame's expansion about it (nine
+    // projections, ~500 000 instructions on the Cortex-M3); every fix after it
+    // costs a few thousand (LocalFrame::to_nf_near).
     const geo::GeoStatus s = config_.origin_given ? frame_.set_origin(config_.origin_lat_deg, config_.origin_lon_deg)
                                                   : frame_.set_origin(fix_lat_deg_, fix_lon_deg_);
     if (s != geo::GeoStatus::Ok) {
@@ -67,7 +70,7 @@ void GpsInput::complete(uint8_t quality) {
     origin_now_ = true;
   }
   Eigen::Vector2d p;
-  if (frame_.to_nf(fix_lat_deg_, fix_lon_deg_, p) != geo::GeoStatus::Ok) {
+  if (frame_.to_nf_near(fix_lat_deg_, fix_lon_deg_, p) != geo::GeoStatus::Ok) {
     ++counters_.bad_position;
     return;
   }

@@ -49,7 +49,7 @@ void BM_TransformScan(benchmark::State& state) {
   static ScanPoints points;
   for (auto _ : state) {
     transform_scan(s.scan, s.history, TransformConfig{}, points);
-    benchmark::DoNotOptimize(points.x_m[100]);
+    benchmark::DoNotOptimize(points.x_um[100]);
   }
   state.counters["valid"] = points.valid;
 }

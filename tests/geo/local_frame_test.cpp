@@ -153,3 +153,40 @@ TEST(LocalFrame, OriginIsZeroAndErrorsAreReported) {
   f.clear();
   EXPECT_FALSE(f.has_origin());
 }
+
+// The expansion about the origin against the projection itself: within
+// kNearDeg its third-order remainder (~R·Δ³) is measured, beyond it to_nf_near
+// is to_nf.
+TEST(LocalFrame, ExpansionAboutTheOriginAgreesWithTheProjection) {
+  double worst_100 = 0.0, worst_1000 = 0.0;
+  for (const Origin& o : kOrigins) {
+    LocalFrame f;
+    ASSERT_EQ(f.set_origin(o.lat_deg, o.lon_deg), GeoStatus::Ok) << o.name;
+    for (double azi = 0.0; azi < 360.0; azi += 15.0) {
+      for (const double s : {1.0, 10.0, 100.0, 300.0, 1000.0, 3000.0}) {
+        double lat, lon;
+        direct(o.lat_deg, o.lon_deg, azi, s, lat, lon);
+        Eigen::Vector2d exact, near;
+        ASSERT_EQ(f.to_nf(lat, lon, exact), GeoStatus::Ok);
+        ASSERT_EQ(f.to_nf_near(lat, lon, near), GeoStatus::Ok);
+        const double e = (near - exact).norm();
+        const bool inside = std::fabs(lat - o.lat_deg) < LocalFrame::kNearDeg &&
+                            std::fabs(lon - o.lon_deg) < LocalFrame::kNearDeg;
+        if (!inside) {
+          EXPECT_EQ(e, 0.0) << o.name << " " << azi << " " << s;  // the projection itself
+          continue;
+        }
+        // R·Δ³ with Δ = s/R, a factor 4 of room, and the rounding of the grid.
+        const double d = s / kEarthRadius_m;
+        EXPECT_LE(e, 4.0 * kEarthRadius_m * d * d * d + 1e-8) << o.name << " " << azi << " " << s;
+        if (s == 100.0) worst_100 = std::fmax(worst_100, e);
+        if (s == 1000.0) worst_1000 = std::fmax(worst_1000, e);
+      }
+    }
+  }
+  std::printf("expansion vs projection: max %.3g m at 100 m, %.3g m at 1 km\n", worst_100, worst_1000);
+  EXPECT_GT(worst_1000, 0.0);  // it is an expansion, not the projection again
+  LocalFrame none;
+  Eigen::Vector2d p;
+  EXPECT_EQ(none.to_nf_near(32.0, -97.0, p), GeoStatus::NoOrigin);
+}

@@ -48,8 +48,8 @@ void points_of(const std::vector<std::pair<double, double>>& p) {
   for (uint32_t& w : g_points.valid_bits) w = 0;
   g_points.count = static_cast<uint16_t>(p.size());
   for (size_t i = 0; i < p.size(); ++i) {
-    g_points.x_m[i] = static_cast<float>(p[i].first);
-    g_points.y_m[i] = static_cast<float>(p[i].second);
+    g_points.x_um[i] = static_cast<int32_t>(std::lround(p[i].first * 1e6));
+    g_points.y_um[i] = static_cast<int32_t>(std::lround(p[i].second * 1e6));
     g_points.valid_bits[i >> 5] |= 1u << (i & 31u);
   }
   g_points.valid = g_points.count;
@@ -192,7 +192,7 @@ TEST(CircleFit, NearSideOfACylinderWithNoiseIsNotBiasedToTheArc) {
     int m = 0;
     for (uint16_t i = s[best].first; i <= s[best].last; ++i) {
       if (!g_points.is_valid(i)) continue;
-      cx += g_points.x_m[i];
+      cx += g_points.x_m(i);
       ++m;
     }
     cx /= m;
@@ -206,7 +206,7 @@ TEST(CircleFit, NearSideOfACylinderWithNoiseIsNotBiasedToTheArc) {
     ++n;
   }
   std::printf("near side of R 0.127 m at 1 m, %d noisy scans (mean errors):\n", n);
-  std::printf("  geometric fit: centre dx %+.4f dy %+.4f m (rms %.4f), radius %+.4f m\n",
+  std::printf("  hyper fit    : centre dx %+.4f dy %+.4f m (rms %.4f), radius %+.4f m\n",
               fit_dx / n, fit_dy / n, std::sqrt(fit_e2 / n), fit_dr / n);
   std::printf("  Kasa start   : centre dx %+.4f m, radius %+.4f m\n", kasa_dx / n, kasa_dr / n);
   std::printf("  arc centroid : centre dx %+.4f m\n", cen_dx / n);
@@ -384,7 +384,7 @@ TEST(ThesisClusters, ACylinderComesOutAsItsVisibleChordNotItsCentre) {
   EXPECT_LT(circles[0].x_m, 0.97);  // in front of the true centre
   for (uint16_t i = 0; i < g_points.count; ++i) {
     if (!g_points.is_valid(i)) continue;
-    EXPECT_LE(std::hypot(g_points.x_m[i] - circles[0].x_m, g_points.y_m[i] - circles[0].y_m),
+    EXPECT_LE(std::hypot(g_points.x_m(i) - circles[0].x_m, g_points.y_m(i) - circles[0].y_m),
               circles[0].r_m + 1e-6);
   }
 }

@@ -64,20 +64,20 @@ TEST(ScanPoints, HandPlacedReturns) {
   one_return(128, 1500);
   ASSERT_EQ(transform_scan(g_scan, g_history, cfg, g_points), TransformStatus::Ok);
   ASSERT_TRUE(g_points.is_valid(0));
-  EXPECT_NEAR(g_points.x_m[0], 8.5, 1e-5);
-  EXPECT_NEAR(g_points.y_m[0], 20.0, 1e-5);
+  EXPECT_NEAR(g_points.x_m(0), 8.5, 1e-5);
+  EXPECT_NEAR(g_points.y_m(0), 20.0, 1e-5);
   // Facing north, 90 deg to the left is west: Y decreases.
   still_history(10.0, 20.0, 0.0);
   one_return(640, 1500);
   ASSERT_EQ(transform_scan(g_scan, g_history, cfg, g_points), TransformStatus::Ok);
-  EXPECT_NEAR(g_points.x_m[0], 10.0, 1e-5);
-  EXPECT_NEAR(g_points.y_m[0], 18.5, 1e-5);
+  EXPECT_NEAR(g_points.x_m(0), 10.0, 1e-5);
+  EXPECT_NEAR(g_points.y_m(0), 18.5, 1e-5);
   // Heading 30 deg (north-north-east), straight ahead.
   still_history(10.0, 20.0, 30 * kDeg);
   one_return(384, 1500);
   ASSERT_EQ(transform_scan(g_scan, g_history, cfg, g_points), TransformStatus::Ok);
-  EXPECT_NEAR(g_points.x_m[0], 10.0 + 1.5 * std::sqrt(3.0) / 2, 1e-5);
-  EXPECT_NEAR(g_points.y_m[0], 20.75, 1e-5);
+  EXPECT_NEAR(g_points.x_m(0), 10.0 + 1.5 * std::sqrt(3.0) / 2, 1e-5);
+  EXPECT_NEAR(g_points.y_m(0), 20.75, 1e-5);
   // The mount: 0.2 m forward and 0.1 m right of the pose point, facing east:
   // forward is +Y, right is -X; a 1 m return ahead lands at (9.9, 21.2).
   TransformConfig mounted;
@@ -86,8 +86,8 @@ TEST(ScanPoints, HandPlacedReturns) {
   still_history(10.0, 20.0, 90 * kDeg);
   one_return(384, 1000);
   ASSERT_EQ(transform_scan(g_scan, g_history, mounted, g_points), TransformStatus::Ok);
-  EXPECT_NEAR(g_points.x_m[0], 9.9, 1e-5);
-  EXPECT_NEAR(g_points.y_m[0], 21.2, 1e-5);
+  EXPECT_NEAR(g_points.x_m(0), 9.9, 1e-5);
+  EXPECT_NEAR(g_points.y_m(0), 21.2, 1e-5);
   // (The heading is stored as float: cos(float(pi/2)) = -4e-8.)
   EXPECT_NEAR(g_points.sensor_x_m, 9.9, 1e-6);
   EXPECT_NEAR(g_points.sensor_y_m, 20.2, 1e-6);
@@ -166,7 +166,7 @@ TEST(ScanPoints, EveryReturnWithinOneMillimetreOverHeadingsPositionsAndBearings)
             ASSERT_EQ(transform_scan(g_scan, g_history, cfg, g_points), TransformStatus::Ok);
             ASSERT_EQ(g_points.valid, g_scan.count) << "every return hits the ring";
             for (uint16_t i = 0; i < g_scan.count; ++i) {
-              const double e = std::hypot(g_points.x_m[i] - tx[i], g_points.y_m[i] - ty[i]);
+              const double e = std::hypot(g_points.x_m(i) - tx[i], g_points.y_m(i) - ty[i]);
               if (e * 1000.0 > worst_mm) worst_mm = e * 1000.0;
               ASSERT_LT(e, 1e-3) << "heading " << k * 7.5 << " deg, return " << i << ", v " << v;
               ++checked;
@@ -219,8 +219,8 @@ TEST(ScanPoints, PerReturnPosesRemoveTheSmearOfATurnInPlace) {
   // 1. Per-return poses (the mapper's default).
   ASSERT_EQ(transform_scan(g_scan, g_history, TransformConfig{}, g_points), TransformStatus::Ok);
   const SmearStats per_return = smear([&](uint16_t i, double& x, double& y) {
-    x = g_points.x_m[i];
-    y = g_points.y_m[i];
+    x = g_points.x_m(i);
+    y = g_points.y_m(i);
   });
   // 2. One pose per scan (at its middle return).
   ScanPoints one;
@@ -228,8 +228,8 @@ TEST(ScanPoints, PerReturnPosesRemoveTheSmearOfATurnInPlace) {
   middle.timing = PoseTiming::ScanMiddle;
   ASSERT_EQ(transform_scan(g_scan, g_history, middle, one), TransformStatus::Ok);
   const SmearStats per_scan = smear([&](uint16_t i, double& x, double& y) {
-    x = one.x_m[i];
-    y = one.y_m[i];
+    x = one.x_m(i);
+    y = one.y_m(i);
   });
   // 3. The thesis's eq. 5.3-5.4 (transposed rotation), with the right pose.
   const SmearStats transposed = smear([&](uint16_t i, double& x, double& y) {
@@ -303,7 +303,7 @@ TEST(ScanPoints, IncrementalRotationMatchesDirectEvaluation) {
       const double c = std::cos(p.heading_rad), s = std::sin(p.heading_rad);
       const double x = p.x_m + c * 0.12 - s * 0.04 + r * std::cos(p.heading_rad + a);
       const double y = p.y_m + s * 0.12 + c * 0.04 + r * std::sin(p.heading_rad + a);
-      const double e = std::hypot(g_points.x_m[i] - x, g_points.y_m[i] - y);
+      const double e = std::hypot(g_points.x_m(i) - x, g_points.y_m(i) - y);
       if (e > worst) worst = e;
     }
     EXPECT_LT(worst, 1e-5) << int(cc);
@@ -330,7 +330,7 @@ TEST(ScanPoints, ReturnsInAPoseGapAreNotPlaced) {
     const uint16_t step = static_cast<uint16_t>(44 + i);
     EXPECT_EQ(g_points.is_valid(i), step < 103 || step > 716) << step;
     if (g_points.is_valid(i)) {
-      EXPECT_LT(std::hypot(g_points.x_m[i] - tx[i], g_points.y_m[i] - ty[i]), 1e-3);
+      EXPECT_LT(std::hypot(g_points.x_m(i) - tx[i], g_points.y_m(i) - ty[i]), 1e-3);
     }
   }
 }

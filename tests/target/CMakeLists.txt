@@ -99,3 +99,15 @@ if(TARGET compass_node_pil AND TARGET gps_lrf_node_pil AND TARGET master_node_pi
             -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_pil_sim.cmake)
   set_tests_properties(target.pil_thesis_obstacle_1_matches_sim PROPERTIES TIMEOUT 600)
 endif()
+
+# What the mapper's stages cost on the target, in instructions (-icount shift=0:
+# deterministic), against per-scan budgets; the image also checks that the
+# cylinders of its scene are mapped where they stand.
+if(TARGET ugv_mapper)
+  ugv_firmware(mapper_cycles SOURCES mapper_cycles_main.cpp
+    LIBS ugv_mapper ugv_ptem ugv_pose_history ugv_runtime STACK 8192)
+  target_include_directories(mapper_cycles PRIVATE ${CMAKE_SOURCE_DIR})
+  add_test(NAME target.mapper_cycles
+    COMMAND ${CMAKE_COMMAND} -E env UGV_QEMU_ICOUNT_SHIFT=0 ${qemu} $<TARGET_FILE:mapper_cycles>)
+  set_tests_properties(target.mapper_cycles PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "mapper cycles: PASS")
+endif()

@@ -56,7 +56,7 @@ void send_points() {
   while (i < pts.count) {
     pil::Writer w(pil::ToHost::Points);
     for (; i < pts.count && w.room() >= 8; ++i) {
-      if (pts.is_valid(i)) w.f32(pts.x_m[i]).f32(pts.y_m[i]);
+      if (pts.is_valid(i)) w.f32(static_cast<float>(pts.x_m(i))).f32(static_cast<float>(pts.y_m(i)));
     }
     board::send(w);
   }
