@@ -38,6 +38,7 @@ struct Release {
   uint32_t tick = 0;          // logical base tick of this release
   uint32_t period_ticks = 1;  // the slot's period in base ticks
   uint8_t slot = kNoSlot;     // the slot's index in the node's table
+  uint32_t start_us = 0;      // the clock when the slot started (scheduler releases)
 };
 
 // A transition of an event-fed machine. `id` repeats the entry's own index so
@@ -124,13 +125,16 @@ class MachineBase {
   void begin_release(const Release& r) {
     release_ = r;
 #if UGV_TRACE
-    release_start_us_ = clock_us();
+    // A slot's machines share the clock read the scheduler makes at the slot's
+    // start (a read per machine release is a share of a small core's time);
+    // a machine released on its own reads it.
+    release_start_us_ = r.slot == kNoSlot ? clock_us() : r.start_us;
 #endif
   }
   const Release& current_release() const { return release_; }
 
   // Runs one evaluation and traces the transition it fired. The clock is read
-  // once per release and once per transition, never per input item, so tracing
+  // once per slot and once per transition, never per input item, so tracing
   // costs a byte-fed parser nothing on the bytes that change no state. The
   // recorded duration is the time from the release's start to the transition.
   template <class F>

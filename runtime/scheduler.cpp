@@ -48,8 +48,8 @@ void SchedulerCore::run_tick(uint32_t tick, uint32_t now_tick) {
 
 void SchedulerCore::run_slot(uint8_t i, uint32_t tick, bool late) {
   const SlotDecl& slot = table_[i];
-  const Release r{tick, slot.period_ticks, i};
   const uint32_t t0 = clock_us();
+  const Release r{tick, slot.period_ticks, i, t0};
   for (size_t m = 0; m < kMaxMachinesPerSlot && slot.machines[m] != nullptr; ++m) {
     slot.machines[m]->release(r);
   }

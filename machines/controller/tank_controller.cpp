@@ -6,7 +6,6 @@ namespace ugv::controller {
 
 using guidance::clamp;
 using guidance::fresh;
-using guidance::ticks_from_s;
 using guidance::wrap_pi;
 
 void saturate_preserving_turn(double& left_radps, double& right_radps, double omega_max_radps) {
@@ -30,8 +29,15 @@ void TankController::compute(double heading_cmd_rad, double speed_cmd_mps, doubl
   const TankControllerParams& p = params_;
   const double e = wrap_pi(heading_cmd_rad - heading_rad);
   const double turn_radps = clamp(p.heading_gain_per_s * e, -p.max_turn_rate_radps, p.max_turn_rate_radps);
-  const double cos_e = std::cos(e);
-  const double v_ref = clamp(speed_cmd_mps, -p.max_speed_mps, p.max_speed_mps) * (cos_e > 0.0 ? cos_e : 0.0);
+  // Only cos e > 0 counts (|e| < pi/2), where its series to e^12 is within
+  // 7e-9 of it: far cheaper than the library's cosine in software double.
+  double cos_e = 0.0;
+  if (e > -0.5 * guidance::kPi && e < 0.5 * guidance::kPi) {
+    const double e2 = e * e;
+    cos_e = 1.0 - e2 * (1.0 / 2 - e2 * (1.0 / 24 - e2 * (1.0 / 720 - e2 * (1.0 / 40320 - e2 * (1.0 / 3628800 - e2 * (1.0 / 479001600))))));
+    if (cos_e < 0.0) cos_e = 0.0;
+  }
+  const double v_ref = clamp(speed_cmd_mps, -p.max_speed_mps, p.max_speed_mps) * cos_e;
   const double v = v_ref + p.speed_gain * (v_ref - speed_mps);
   // θ̇ = (v_left − v_right)/b  ⇒  v_left,right = v ± b·θ̇/2.
   const double half_diff_mps = 0.5 * p.track_width_m * turn_radps;
@@ -42,13 +48,12 @@ void TankController::compute(double heading_cmd_rad, double speed_cmd_mps, doubl
 
 void TankController::on_release() {
   const rt::Release& r = current_release();
-  const TankControllerParams& p = params_;
   uint8_t causes = 0;
 
   guidance::GuidanceCommand cmd{};
   if (command_in_ != nullptr) cmd = command_in_->read(r.tick).value;
   if (!cmd.valid || !std::isfinite(cmd.heading_rad) || !std::isfinite(cmd.speed_mps) ||
-      !fresh(r.tick, cmd.stamp_tick, ticks_from_s(p.command_max_age_s, p.base_tick_s))) {
+      !fresh(r.tick, cmd.stamp_tick, command_max_age_ticks_)) {
     causes |= kCommandStale;
   }
   if (cmd.stop) causes |= kStopFlag;
@@ -56,13 +61,13 @@ void TankController::on_release() {
   guidance::Pose pose{};
   if (pose_in_ != nullptr) pose = pose_in_->read(r.tick).value;
   if (!pose.valid || !std::isfinite(pose.heading_rad) || !std::isfinite(pose.speed_mps) ||
-      !fresh(r.tick, pose.stamp_tick, ticks_from_s(p.pose_max_age_s, p.base_tick_s))) {
+      !fresh(r.tick, pose.stamp_tick, pose_max_age_ticks_)) {
     causes |= kPoseStale;
   }
 
   SensorStamps sensors{};
   if (sensors_in_ != nullptr) sensors = sensors_in_->read(r.tick).value;
-  if (!sensors.scan_seen || !fresh(r.tick, sensors.scan_tick, ticks_from_s(p.scan_max_age_s, p.base_tick_s))) {
+  if (!sensors.scan_seen || !fresh(r.tick, sensors.scan_tick, scan_max_age_ticks_)) {
     causes |= kScanStale;
   }
   causes_ = causes;

@@ -96,7 +96,11 @@ class TankController final : public rt::PolledMachine<TankController, TankContro
 
   explicit TankController(const TankControllerParams& params = TankControllerParams{},
                           const char* instance_name = nullptr)
-      : PolledMachine(instance_name, State::Idle), params_(params) {}
+      : PolledMachine(instance_name, State::Idle),
+        params_(params),
+        command_max_age_ticks_(guidance::ticks_from_s(params.command_max_age_s, params.base_tick_s)),
+        pose_max_age_ticks_(guidance::ticks_from_s(params.pose_max_age_s, params.base_tick_s)),
+        scan_max_age_ticks_(guidance::ticks_from_s(params.scan_max_age_s, params.base_tick_s)) {}
 
   void connect(rt::RateTransition<guidance::GuidanceCommand>* command, rt::RateTransition<guidance::Pose>* pose,
                rt::RateTransition<SensorStamps>* sensors) {
@@ -125,6 +129,11 @@ class TankController final : public rt::PolledMachine<TankController, TankContro
   void count_safe() { ++safe_entries_; }
 
   TankControllerParams params_;
+  // The ages above in base ticks, worked out once (a division each in software
+  // double is a share of the control slot on the target).
+  uint32_t command_max_age_ticks_;
+  uint32_t pose_max_age_ticks_;
+  uint32_t scan_max_age_ticks_;
   rt::RateTransition<guidance::GuidanceCommand>* command_in_ = nullptr;
   rt::RateTransition<guidance::Pose>* pose_in_ = nullptr;
   rt::RateTransition<SensorStamps>* sensors_in_ = nullptr;

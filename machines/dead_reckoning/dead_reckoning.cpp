@@ -5,7 +5,16 @@
 namespace ugv::dead_reckoning {
 
 double wrap_pi(double angle_rad) {
-  // remainder() gives [−π, π] exactly (no drift from repeated ±2π); −π becomes π.
+  // Within a turn of the range one step is exact to a rounding (and cheap on a
+  // processor without FPU); beyond, remainder() gives [−π, π] exactly (no drift
+  // from repeated ±2π); −π becomes π.
+  if (angle_rad > kPi) {
+    if (angle_rad <= 3.0 * kPi) return angle_rad - 2.0 * kPi;
+  } else if (angle_rad <= -kPi) {
+    if (angle_rad > -3.0 * kPi) return angle_rad + 2.0 * kPi;
+  } else {
+    return angle_rad;  // NaN too
+  }
   double a = std::remainder(angle_rad, 2.0 * kPi);
   if (a <= -kPi) a += 2.0 * kPi;
   return a;
@@ -15,7 +24,10 @@ namespace {
 // sin(h)/h: the chord of an arc of length d that turns by 2h is d·sin(h)/h.
 double chord_factor(double half_turn_rad) {
   const double h2 = half_turn_rad * half_turn_rad;
-  if (h2 < 1e-8) return 1.0 - h2 / 6.0;  // the series: rounding-free near 0
+  // The series: rounding-free near 0, and to h^6 within 3e-14 below 0.1 rad (a
+  // release turns far less), where the library's sine costs thousands of
+  // instructions in software double.
+  if (h2 < 1e-2) return 1.0 - h2 * (1.0 / 6.0 - h2 * (1.0 / 120.0 - h2 * (1.0 / 5040.0)));
   return std::sin(half_turn_rad) / half_turn_rad;
 }
 }  // namespace
@@ -29,6 +41,11 @@ DeadReckoning::DeadReckoning(const DeadReckoningParams& params, const char* inst
   if (params_.compass_lost_ticks < params_.compass_fresh_ticks) {
     params_.compass_lost_ticks = params_.compass_fresh_ticks;
   }
+  // Multiplications per release instead of divisions (each ~250 instructions in
+  // software double on the target).
+  left_m_per_count_ = 1.0 / params_.left_counts_per_m;
+  right_m_per_count_ = 1.0 / params_.right_counts_per_m;
+  inv_track_width_ = 1.0 / params_.track_width_m;
 }
 
 void DeadReckoning::set_encoders(const EncoderCounts& counts) {
@@ -155,6 +172,31 @@ void DeadReckoning::apply_compass(double encoder_turn_rad) {
   ++compass_used_;
 }
 
+// The heading moves by a small angle from one release to the next, so its
+// cosine and sine are the last ones turned by that angle (a series to x^8, its
+// error under 1e-17 below 0.1 rad) instead of the library's, which take
+// thousands of instructions in software double; the library's every 64th time,
+// and after a larger jump, so rounding cannot build up.
+void DeadReckoning::cos_sin(double angle_rad, double& c, double& s) {
+  const double d = wrap_pi(angle_rad - trig_rad_);
+  if (trig_valid_ && trig_steps_ < 64 && d > -0.1 && d < 0.1) {
+    const double d2 = d * d;
+    const double cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0 - d2 * (1.0 / 40320.0))));
+    const double sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))));
+    c = trig_cos_ * cd - trig_sin_ * sd;
+    s = trig_sin_ * cd + trig_cos_ * sd;
+    ++trig_steps_;
+  } else {
+    c = std::cos(angle_rad);
+    s = std::sin(angle_rad);
+    trig_steps_ = 0;
+    trig_valid_ = std::isfinite(c) && std::isfinite(s);
+  }
+  trig_rad_ = angle_rad;
+  trig_cos_ = c;
+  trig_sin_ = s;
+}
+
 void DeadReckoning::on_release() {
   now_ = current_release().tick;
   read_ports();
@@ -173,13 +215,13 @@ void DeadReckoning::on_release() {
     if (have_counts_) {
       const int16_t dl = static_cast<int16_t>(static_cast<uint16_t>(counts_.left - previous_counts_.left));
       const int16_t dr = static_cast<int16_t>(static_cast<uint16_t>(counts_.right - previous_counts_.right));
-      d_left_m = dl / params_.left_counts_per_m;
-      d_right_m = dr / params_.right_counts_per_m;
+      d_left_m = dl * left_m_per_count_;
+      d_right_m = dr * right_m_per_count_;
       // More than the track can drive (plus a count of quantisation) is a
       // counter fault: drop the step rather than teleport the vehicle.
       const double limit_m = params_.max_track_speed_mps * dt_s;
-      if (std::fabs(d_left_m) > limit_m + 1.0 / std::fabs(params_.left_counts_per_m) ||
-          std::fabs(d_right_m) > limit_m + 1.0 / std::fabs(params_.right_counts_per_m)) {
+      if (std::fabs(d_left_m) > limit_m + std::fabs(left_m_per_count_) ||
+          std::fabs(d_right_m) > limit_m + std::fabs(right_m_per_count_)) {
         ++encoder_faults_;
         d_left_m = 0.0;
         d_right_m = 0.0;
@@ -188,7 +230,7 @@ void DeadReckoning::on_release() {
     previous_counts_ = counts_;
     have_counts_ = true;
   }
-  const double turn_rad = (d_left_m - d_right_m) / params_.track_width_m;  // clockwise positive
+  const double turn_rad = (d_left_m - d_right_m) * inv_track_width_;  // clockwise positive
   const double d_m = 0.5 * (d_left_m + d_right_m);
   encoder_heading_rad_ = wrap_pi(encoder_heading_rad_ + turn_rad);
   odometer_m_ += d_m;
@@ -209,8 +251,10 @@ void DeadReckoning::on_release() {
   const double half = 0.5 * turn_rad;
   const double chord_m = d_m * chord_factor(half);
   const double mid_rad = heading_rad_ - half;
-  x_m_ += chord_m * std::cos(mid_rad);
-  y_m_ += chord_m * std::sin(mid_rad);
+  double c = 0.0, s = 0.0;
+  cos_sin(mid_rad, c, s);
+  x_m_ += chord_m * c;
+  y_m_ += chord_m * s;
   e.x_m = x_m_;
   e.y_m = y_m_;
 

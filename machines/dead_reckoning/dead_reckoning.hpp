@@ -141,6 +141,17 @@ class DeadReckoning final : public rt::PolledMachine<DeadReckoning, DeadReckonin
   void on_release();
 
  private:
+  void cos_sin(double angle_rad, double& c, double& s);
+  double left_m_per_count_ = 0.0;
+  double right_m_per_count_ = 0.0;
+  double inv_track_width_ = 0.0;
+  // The last cos_sin: its angle, results and how many steps since the library's.
+  double trig_rad_ = 0.0;
+  double trig_cos_ = 1.0;
+  double trig_sin_ = 0.0;
+  uint8_t trig_steps_ = 0;
+  bool trig_valid_ = false;
+
   struct Entry {
     uint32_t tick;
     double x_m, y_m;

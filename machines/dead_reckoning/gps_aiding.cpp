@@ -41,7 +41,8 @@ void GpsAiding::process(const GpsFix& fix) {
     const double dt_s = static_cast<double>(static_cast<int32_t>(fix.sample_tick - last_.sample_tick)) *
                         params_.base_tick_s;
     const double allowed_m = params_.max_speed_mps * dt_s + margin_m(fix.quality) + margin_m(last_.quality);
-    if (std::hypot(fix.x_m - last_.x_m, fix.y_m - last_.y_m) > allowed_m) {
+    const double jx = fix.x_m - last_.x_m, jy = fix.y_m - last_.y_m;
+    if (jx * jx + jy * jy > allowed_m * allowed_m) {  // squared: no hypot() in software double
       ++rejected_;
       return;
     }

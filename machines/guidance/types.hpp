@@ -52,6 +52,16 @@ struct GuidanceCommand {
 
 // Wraps an angle to (−π, π]. NaN stays NaN (callers test for finiteness).
 inline double wrap_pi(double angle_rad) {
+  // Within a turn of the range (sums and differences of wrapped angles) one
+  // step is exact to a rounding and costs an addition; remainder() is a loop in
+  // software on a processor without FPU.
+  if (angle_rad > kPi) {
+    if (angle_rad <= 3.0 * kPi) return angle_rad - 2.0 * kPi;
+  } else if (angle_rad <= -kPi) {
+    if (angle_rad > -3.0 * kPi) return angle_rad + 2.0 * kPi;
+  } else {
+    return angle_rad;  // NaN too
+  }
   double a = std::remainder(angle_rad, 2.0 * kPi);  // [−π, π]
   if (a <= -kPi) a += 2.0 * kPi;
   return a;

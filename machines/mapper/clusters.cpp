@@ -124,7 +124,8 @@ FitStatus fit_circle(const ScanPoints& points, uint16_t first, uint16_t last, do
   out = CircleFit{};
   uint16_t valid = 0;
   for (uint16_t i = first; i <= last; ++i) valid = static_cast<uint16_t>(valid + (points.is_valid(i) ? 1 : 0));
-  const uint16_t cap = config.max_points < 3 ? 3 : config.max_points;
+  // At most 1024 points, for the integer moments below.
+  const uint16_t cap = config.max_points < 3 ? 3 : (config.max_points > 1024 ? 1024 : config.max_points);
   const uint16_t stride = static_cast<uint16_t>(valid > cap ? (valid + cap - 1u) / cap : 1u);
   out.stride = stride;
   // The points the fit uses: every stride-th valid one in [first, last].
@@ -137,12 +138,19 @@ FitStatus fit_circle(const ScanPoints& points, uint16_t first, uint16_t last, do
   };
   int64_t sx = 0;
   int64_t sy = 0;
+  int32_t x_lo = INT32_MAX, x_hi = INT32_MIN, y_lo = INT32_MAX, y_hi = INT32_MIN;
   uint16_t n = 0;
   take = 0;
   for (uint16_t i = first; i <= last; ++i) {
     if (!used(i)) continue;
-    sx += points.x_um[i];
-    sy += points.y_um[i];
+    const int32_t x = points.x_um[i];
+    const int32_t y = points.y_um[i];
+    sx += x;
+    sy += y;
+    if (x < x_lo) x_lo = x;
+    if (x > x_hi) x_hi = x;
+    if (y < y_lo) y_lo = y;
+    if (y > y_hi) y_hi = y;
     ++n;
   }
   out.points = n;
@@ -152,31 +160,46 @@ FitStatus fit_circle(const ScanPoints& points, uint16_t first, uint16_t last, do
   const int32_t cx_um = static_cast<int32_t>(sx >= 0 ? (sx + n / 2) / n : -((-sx + n / 2) / n));
   const int32_t cy_um = static_cast<int32_t>(sy >= 0 ? (sy + n / 2) / n : -((-sy + n / 2) / n));
 
-  // Second moments exactly in integers (um^2), the third and fourth in double.
-  int64_t sxx = 0, syy = 0, sxy = 0;
-  double sxz = 0.0, syz = 0.0, szz = 0.0;
+  // The moments in integers: the points about the centroid in units of 2^shift
+  // um, the smallest that keeps every coordinate under 2^15 (a 0.127 m
+  // cylinder: 4 um), so that x^2 + y^2 < 2^31, x z fits int64 and z^2 does
+  // after dropping its 10 lowest bits (it keeps 50 significant bits where the
+  // fit needs them); the sums of at most 1024 points fit too. A multiplication and an addition
+  // or two per moment, where software double takes ~100 instructions for each.
+  int64_t extent = 0;
+  for (const int64_t e : {static_cast<int64_t>(x_hi) - cx_um, static_cast<int64_t>(cx_um) - x_lo,
+                          static_cast<int64_t>(y_hi) - cy_um, static_cast<int64_t>(cy_um) - y_lo}) {
+    if (e > extent) extent = e;
+  }
+  uint8_t shift = 0;
+  while ((extent >> shift) >= 32767 && shift < 30) ++shift;
+  const int32_t half = shift == 0 ? 0 : int32_t{1} << (shift - 1);
+  int64_t sxx = 0, syy = 0, sxy = 0, sxz = 0, syz = 0;
+  uint64_t szz = 0;
   take = 0;
   for (uint16_t i = first; i <= last; ++i) {
     if (!used(i)) continue;
-    const int32_t x = points.x_um[i] - cx_um;
-    const int32_t y = points.y_um[i] - cy_um;
-    const int64_t xx = static_cast<int64_t>(x) * x;
-    const int64_t yy = static_cast<int64_t>(y) * y;
+    const int32_t x = (points.x_um[i] - cx_um + half) >> shift;
+    const int32_t y = (points.y_um[i] - cy_um + half) >> shift;
+    const int32_t xx = x * x;
+    const int32_t yy = y * y;
+    const int32_t z = xx + yy;
     sxx += xx;
     syy += yy;
-    sxy += static_cast<int64_t>(x) * y;
-    const double z = static_cast<double>(xx + yy);
-    sxz += x * z;
-    syz += y * z;
-    szz += z * z;
+    sxy += x * y;
+    sxz += static_cast<int64_t>(x) * z;
+    syz += static_cast<int64_t>(y) * z;
+    szz += (static_cast<uint64_t>(static_cast<uint32_t>(z)) * static_cast<uint32_t>(z)) >> 10;
   }
+  const double unit_m = static_cast<double>(int64_t{1} << shift) * 1e-6;
+  const double u2 = unit_m * unit_m;
   const double inv_n = 1.0 / n;
-  const double mxx = static_cast<double>(sxx) * 1e-12 * inv_n;
-  const double myy = static_cast<double>(syy) * 1e-12 * inv_n;
-  const double mxy = static_cast<double>(sxy) * 1e-12 * inv_n;
-  const double mxz = sxz * 1e-18 * inv_n;
-  const double myz = syz * 1e-18 * inv_n;
-  const double mzz = szz * 1e-24 * inv_n;
+  const double mxx = static_cast<double>(sxx) * u2 * inv_n;
+  const double myy = static_cast<double>(syy) * u2 * inv_n;
+  const double mxy = static_cast<double>(sxy) * u2 * inv_n;
+  const double mxz = static_cast<double>(sxz) * (u2 * unit_m) * inv_n;
+  const double myz = static_cast<double>(syz) * (u2 * unit_m) * inv_n;
+  const double mzz = static_cast<double>(szz) * 1024.0 * (u2 * u2) * inv_n;
   const double mz = mxx + myy;  // mean square distance from the centroid
   if (!(mz > 1e-12)) return FitStatus::Degenerate;
   const double cov = mxx * myy - mxy * mxy;

@@ -151,13 +151,14 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
 
   bool seeded = false;
   bool started = false;
-  bool gap = false;
   int32_t cp = 0, sp = 0, ct = 0, st = 0;          // phi_i and theta_i, Q30
   int32_t cdp = 0, sdp = 0, cdt = 0, sdt = 0;      // their increments per return
   int64_t px = 0, py = 0, dpx = 0, dpy = 0;        // the pose point - sensor, Q16 um
   double theta_seed = 0.0, d_theta = 0.0;          // what (ct, st) stands for
   uint16_t i_seed = 0;
 
+  const int64_t max_span = static_cast<int64_t>(history.max_interval_us()) * kUnitsPerUs;
+  bool gap = !one_pose && span > max_span;
   for (uint16_t i = 0; i < scan.count; ++i, tk += d_t) {
     if (!one_pose) {
       // Step into the interval holding this return (the last one stays open
@@ -166,58 +167,9 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
         tk -= span;
         ++k;
         span = span_of(k);
+        gap = span > max_span;
         seeded = false;
       }
-    }
-    if (!seeded) {
-      // Where the rotation has brought the heading by this return.
-      const double reached = theta_seed + (i - i_seed) * d_theta;
-      double theta = mid.heading_rad;
-      double u0 = 0.0;
-      double ax = mid.x_m, ay = mid.y_m, dx = 0.0, dy = 0.0;
-      d_theta = 0.0;
-      if (!one_pose) {
-        const pose_history::Pose& a = history.entry(k);
-        const pose_history::Pose& b = history.entry(static_cast<uint16_t>(k + 1u));
-        gap = b.t_us - a.t_us > history.max_interval_us();
-        u0 = static_cast<double>(tk) / static_cast<double>(span);
-        ax = a.x_m;
-        ay = a.y_m;
-        dx = static_cast<double>(b.x_m) - a.x_m;
-        dy = static_cast<double>(b.y_m) - a.y_m;
-        // Shortest arc between the two headings, as PoseHistory::at.
-        const double turn = pose_history::wrap_angle_rad(static_cast<double>(b.heading_rad) - a.heading_rad);
-        theta = a.heading_rad + turn * u0;
-        d_theta = turn * (static_cast<double>(d_t) / static_cast<double>(span));
-      }
-      double c = 0.0, s = 0.0;
-      if (!started) {
-        const double phi = theta + alpha0 + i * d_alpha;
-        cp = to_q30(std::cos(phi));
-        sp = to_q30(std::sin(phi));
-        ct = to_q30(std::cos(theta));
-        st = to_q30(std::sin(theta));
-        started = true;
-      } else {
-        cos_sin(pose_history::wrap_angle_rad(theta - reached), c, s);
-        const int32_t cq = to_q30(c), sq = to_q30(s);
-        rotate(cp, sp, cq, sq);
-        rotate(ct, st, cq, sq);
-      }
-      theta_seed = theta;
-      i_seed = i;
-      cos_sin(d_theta, c, s);
-      cdt = to_q30(c);
-      sdt = to_q30(s);
-      cdp = cda;
-      sdp = sda;
-      rotate(cdp, sdp, cdt, sdt);
-      const double du = one_pose ? 0.0 : static_cast<double>(d_t) / static_cast<double>(span);
-      px = to_q16_um(ax + u0 * dx - mid.x_m);
-      py = to_q16_um(ay + u0 * dy - mid.y_m);
-      dpx = to_q16_um(dx * du);
-      dpy = to_q16_um(dy * du);
-      seeded = true;
     }
     const uint16_t r_mm = scan.range_mm[i];
     if (r_mm < kMinValidRangeMm || r_mm > config.max_range_mm) {
@@ -225,6 +177,57 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
     } else if (gap) {
       ++out.pose_gaps;
     } else {
+      // An interval is seeded at its first return that is placed: in open
+      // ground most of a scan is error codes, and their intervals cost nothing.
+      if (!seeded) {
+        // Where the rotation has brought the heading by this return.
+        const double reached = theta_seed + (i - i_seed) * d_theta;
+        double theta = mid.heading_rad;
+        double u0 = 0.0;
+        double ax = mid.x_m, ay = mid.y_m, dx = 0.0, dy = 0.0;
+        d_theta = 0.0;
+        if (!one_pose) {
+          const pose_history::Pose& a = history.entry(k);
+          const pose_history::Pose& b = history.entry(static_cast<uint16_t>(k + 1u));
+          u0 = static_cast<double>(tk) / static_cast<double>(span);
+          ax = a.x_m;
+          ay = a.y_m;
+          dx = static_cast<double>(b.x_m) - a.x_m;
+          dy = static_cast<double>(b.y_m) - a.y_m;
+          // Shortest arc between the two headings, as PoseHistory::at.
+          const double turn = pose_history::wrap_angle_rad(static_cast<double>(b.heading_rad) - a.heading_rad);
+          theta = a.heading_rad + turn * u0;
+          d_theta = turn * (static_cast<double>(d_t) / static_cast<double>(span));
+        }
+        double c = 0.0, s = 0.0;
+        if (!started) {
+          const double phi = theta + alpha0 + i * d_alpha;
+          cp = to_q30(std::cos(phi));
+          sp = to_q30(std::sin(phi));
+          ct = to_q30(std::cos(theta));
+          st = to_q30(std::sin(theta));
+          started = true;
+        } else {
+          cos_sin(pose_history::wrap_angle_rad(theta - reached), c, s);
+          const int32_t cq = to_q30(c), sq = to_q30(s);
+          rotate(cp, sp, cq, sq);
+          rotate(ct, st, cq, sq);
+        }
+        theta_seed = theta;
+        i_seed = i;
+        cos_sin(d_theta, c, s);
+        cdt = to_q30(c);
+        sdt = to_q30(s);
+        cdp = cda;
+        sdp = sda;
+        rotate(cdp, sdp, cdt, sdt);
+        const double du = one_pose ? 0.0 : static_cast<double>(d_t) / static_cast<double>(span);
+        px = to_q16_um(ax + u0 * dx - mid.x_m);
+        py = to_q16_um(ay + u0 * dy - mid.y_m);
+        dpx = to_q16_um(dx * du);
+        dpy = to_q16_um(dy * du);
+        seeded = true;
+      }
       // The LRF relative to the origin: the pose point's offset from the middle
       // pose, plus the mount turned by theta_i, minus the mount turned by the
       // middle heading (which the origin holds).
@@ -246,6 +249,7 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
       out.valid_bits[i >> 5] |= 1u << (i & 31u);
       ++out.valid;
     }
+    if (!started) continue;
     rotate(cp, sp, cdp, sdp);
     if (!one_pose) {
       px += dpx;

@@ -157,6 +157,7 @@ int main() {
 
   Stage stages[] = {{"transform", kTransformBudget},
                     {"clusters", kClustersBudget},
+                    {"(segments)", kClustersBudget},
                     {"tracks", kTracksBudget},
                     {"ptem", kPtemBudget}};
   const mapper::TransformConfig transform{};
@@ -193,10 +194,18 @@ int main() {
     c1 = counts();
     stages[1].add(c1 - c0);
     last_obs = n;
+    {
+      mapper::Segment segs[96];
+      uint16_t dropped = 0;
+      c0 = counts();
+      mapper::segment_scan(g_scan, g_points, cluster.segment, segs, 96, dropped);
+      c1 = counts();
+      stages[2].add(c1 - c0);
+    }
     c0 = counts();
     g_tracks.update(g_obs, n, g_scan, g_points);
     c1 = counts();
-    stages[2].add(c1 - c0);
+    stages[3].add(c1 - c0);
     c0 = counts();
     g_ptem.clear();
     for (uint8_t i = 0; i < g_tracks.size(); ++i) {
@@ -204,7 +213,7 @@ int main() {
       if (tr.confirmed) g_ptem.add(Eigen::Vector2d(tr.x_m, tr.y_m), tr.r_m + 0.35);
     }
     c1 = counts();
-    stages[3].add(c1 - c0);
+    stages[4].add(c1 - c0);
   }
 
   bool ok = true;
