@@ -41,6 +41,23 @@ class Ring final : public Inbox<T> {
     return true;
   }
 
+  // Consumer side, for a machine that takes a run of items without a call per
+  // item: the oldest items that lie in one contiguous run of the storage (it
+  // may end at the storage's end before the ring's last item), and their
+  // count; drop(n) then takes the first n of them, n at most that count.
+  size_t peek(const T*& first) const {
+    const uint32_t tail = tail_.load(std::memory_order_relaxed);
+    const uint32_t head = head_.load(std::memory_order_acquire);
+    const uint32_t at = tail & (N - 1);
+    const uint32_t run = static_cast<uint32_t>(N) - at;
+    const uint32_t n = head - tail;
+    first = &slots_[at];
+    return n < run ? n : run;
+  }
+  void drop(size_t n) {
+    tail_.store(tail_.load(std::memory_order_relaxed) + static_cast<uint32_t>(n), std::memory_order_release);
+  }
+
   size_t size() const {
     return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
   }

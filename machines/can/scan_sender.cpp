@@ -5,8 +5,68 @@
 #include "runtime/clock.hpp"
 
 namespace ugv::can {
+namespace {
 
-bool ScanSender::submit(const LaserScan& scan) {
+// The begin and end frames are put together as one 64-bit word, signal k at
+// its start bit (the message map's layout, checked here at compile time),
+// instead of pack_raw()'s walk over each field a bit at a time.
+template <const Signal& S>
+constexpr uint64_t field(uint32_t raw) {
+  static_assert(S.order == ByteOrder::intel && !S.is_signed && S.length <= 32 && S.start_bit + S.length <= 64);
+  constexpr uint32_t kMask = S.length == 32 ? 0xFFFFFFFFu : (1u << S.length) - 1u;
+  return uint64_t{raw & kMask} << S.start_bit;
+}
+
+// CRC-32 a byte at a time (scan_codec.hpp's crc32() takes two nibble steps
+// per byte: half the instructions here, for 1 KiB of flash).
+struct Crc32Bytes {
+  uint32_t entry[256];
+};
+constexpr Crc32Bytes kCrc32Bytes = [] {
+  Crc32Bytes t{};
+  for (uint32_t b = 0; b < 256; ++b) {
+    uint32_t c = b;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? (c >> 1) ^ 0xEDB88320u : c >> 1;
+    t.entry[b] = c;
+  }
+  return t;
+}();
+static_assert(kCrc32Bytes.entry[1] == crc32_update(0, 1) && kCrc32Bytes.entry[0x80] == crc32_update(0, 0x80));
+
+void put_word(CanFrame& f, uint64_t word) {
+  const auto lo = static_cast<uint32_t>(word);
+  const auto hi = static_cast<uint32_t>(word >> 32);
+  for (uint8_t i = 0; i < 4; ++i) {
+    f.data[i] = static_cast<uint8_t>(lo >> (8 * i));
+    f.data[4 + i] = static_cast<uint8_t>(hi >> (8 * i));
+  }
+  for (uint8_t i = f.dlc; i < kMaxDlc; ++i) f.data[i] = 0;  // bytes past dlc stay zero
+}
+
+}  // namespace
+
+// Two codes fill three stream bytes (code i in bits 12i … 12i+11): each pair
+// is put together with constant shifts, no read-modify-write of the stream.
+void ScanSender::pack(uint16_t end) {
+  const uint16_t* r = ranges_ + packed_;
+  uint8_t* out = stream_ + packed_ / 2 * 3;
+  for (uint16_t n = static_cast<uint16_t>((end - packed_) / 2); n != 0; --n, r += 2, out += 3) {
+    const uint32_t a = encode_range(r[0]);
+    const uint32_t b = encode_range(r[1]);
+    out[0] = static_cast<uint8_t>(a);
+    out[1] = static_cast<uint8_t>((a >> 8) | (b << 4));
+    out[2] = static_cast<uint8_t>(b >> 4);
+  }
+  packed_ = static_cast<uint16_t>(end & ~1u);
+  if (packed_ != end) {  // the odd last range
+    const uint32_t a = encode_range(r[0]);
+    out[0] = static_cast<uint8_t>(a);
+    out[1] = static_cast<uint8_t>(a >> 8);  // the pad bits are 0
+    packed_ = end;
+  }
+}
+
+bool ScanSender::take(const LaserScan& scan) {
   if (busy()) {
     ++refused_busy_;
     return false;
@@ -20,26 +80,46 @@ bool ScanSender::submit(const LaserScan& scan) {
   last_step_ = scan.last_step;
   count_ = scan.count;
   start_time_us_ = scan.start_time_us;
-  const uint16_t bytes = stream_bytes(count_);
-  for (uint16_t i = 0; i < bytes; ++i) stream_[i] = 0;
-  // Code i fills stream bits 12i … 12i+11: a whole byte and a half, alternating
-  // which half.
-  for (uint16_t i = 0; i < count_; ++i) {
-    const uint16_t code = encode_range(scan.range_mm[i]);
-    const uint32_t bit = uint32_t{i} * kCodeBits;
-    const uint16_t byte = static_cast<uint16_t>(bit / 8);
-    if ((bit & 7u) == 0) {
-      stream_[byte] = static_cast<uint8_t>(code & 0xFFu);
-      stream_[byte + 1] = static_cast<uint8_t>(code >> 8);
-    } else {
-      stream_[byte] = static_cast<uint8_t>(stream_[byte] | ((code & 0x0Fu) << 4));
-      stream_[byte + 1] = static_cast<uint8_t>(code >> 4);
-    }
-  }
-  crc_ = crc32(stream_, bytes);
+  ranges_ = scan.range_mm;
+  packed_ = 0;
+  overwritten_ = false;
+  // The CRC is taken frame by frame as the data frames are queued (the same
+  // bytes in the same order), so that no single release pays for all of it.
+  crc_ = kCrc32Init;
   frames_ = data_frame_count(count_);
   next_frame_ = 0;
   pending_ = true;
+  return true;
+}
+
+bool ScanSender::submit(const LaserScan& scan) {
+  if (!take(scan)) return false;
+  pack(count_);
+  ranges_ = nullptr;
+  lease_ = Lease{};
+  return true;
+}
+
+bool ScanSender::lend(const LaserScan& scan, const Lease& lease) {
+  if (lease.intact == nullptr || !take(scan)) return false;
+  lease_ = lease;
+  return true;
+}
+
+bool ScanSender::ranges_ready(uint16_t stream_end) {
+  if (ranges_ == nullptr || packed_ == count_) return true;
+  // The ranges that fill the stream up to stream_end (12 bits each, rounded up).
+  uint32_t need = (uint32_t{stream_end} * 8 + kCodeBits - 1) / kCodeBits;
+  if (need > count_) need = count_;
+  if (need <= packed_) return true;
+  if (!lease_.intact(lease_.context)) {
+    overwritten_ = true;  // the abort rule takes it from here
+    return false;
+  }
+  // Pairs at a time: the stream bytes of a pair are complete only with both.
+  if ((need & 1u) != 0 && need < count_) ++need;
+  pack(static_cast<uint16_t>(need));
+  if (packed_ == count_) ranges_ = nullptr;  // the lender's array is free again
   return true;
 }
 
@@ -57,31 +137,53 @@ bool ScanSender::can_start() {
 void ScanSender::send_begin() {
   id_ = next_id_++;
   pending_ = false;
+  // submit() took only well-formed scans: every field is inside its signal's range.
   CanFrame f = make_frame(message(id::scan_begin), rt::clock_us());
-  pack_raw(f, scan_begin::scan_id, id_);
-  pack_raw(f, scan_begin::start_time_us, start_time_us_);
-  pack_raw(f, scan_begin::first_step, first_step_);
-  pack_raw(f, scan_begin::last_step, last_step_);
-  pack_raw(f, scan_begin::cluster, cluster_);
+  put_word(f, field<scan_begin::scan_id>(id_) | field<scan_begin::start_time_us>(start_time_us_) |
+                  field<scan_begin::first_step>(first_step_) | field<scan_begin::last_step>(last_step_) |
+                  field<scan_begin::cluster>(cluster_));
   queue(f);
   last_progress_tick_ = current_release().tick;
 }
 
 void ScanSender::on_release() {
-  if (state() != State::Sending) return;
+  if (state() != State::Sending || next_frame_ >= frames_) return;
+  // Counted once: nothing else queues frames during the loop, and the reserve
+  // keeps the queue from displacing any.
+  uint16_t in_queue = tx_->queued_between(id::scan_begin, id::scan_end);
+  uint16_t free = tx_->free_slots();
+  if (free <= config_.reserve || in_queue >= config_.window) return;
+  const uint16_t bytes = stream_bytes(count_);
+  // A lent scan: its ranges for the frames this release may queue, packed in one go.
+  uint16_t can_queue = static_cast<uint16_t>(frames_ - next_frame_);
+  if (config_.window - in_queue < can_queue) can_queue = static_cast<uint16_t>(config_.window - in_queue);
+  if (free - config_.reserve < can_queue) can_queue = static_cast<uint16_t>(free - config_.reserve);
+  const uint32_t stream_end = (uint32_t{next_frame_} + can_queue) * kStreamBytesPerFrame;
+  if (!ranges_ready(static_cast<uint16_t>(stream_end < bytes ? stream_end : bytes))) return;
+  // One time stamp for the frames queued together.
+  const uint32_t now_us = rt::clock_us();
   bool progressed = false;
   // Bounded by the window.
-  while (next_frame_ < frames_ && room() &&
-         tx_->queued_between(id::scan_begin, id::scan_end) < config_.window) {
+  while (next_frame_ < frames_ && free > config_.reserve && in_queue < config_.window) {
+    const uint16_t offset = static_cast<uint16_t>(next_frame_ * kStreamBytesPerFrame);
+    const uint16_t left = static_cast<uint16_t>(bytes - offset);
+    const uint8_t payload = static_cast<uint8_t>(left < kStreamBytesPerFrame ? left : kStreamBytesPerFrame);
     CanFrame f;
     f.id = id::scan_data;
-    f.dlc = data_frame_dlc(count_, next_frame_);
-    f.time_us = rt::clock_us();
+    f.dlc = static_cast<uint8_t>(1 + payload);
+    f.time_us = now_us;
     f.data[0] = data_header(id_, next_frame_);
-    const uint16_t offset = static_cast<uint16_t>(next_frame_ * kStreamBytesPerFrame);
-    for (uint8_t i = 1; i < f.dlc; ++i) f.data[i] = stream_[offset + i - 1];
+    const uint8_t* src = stream_ + offset;
+    uint32_t crc = crc_;
+    for (uint8_t i = 0; i < payload; ++i) {
+      f.data[1 + i] = src[i];
+      crc = (crc >> 8) ^ kCrc32Bytes.entry[(crc ^ src[i]) & 0xFFu];
+    }
     if (!queue(f)) break;
+    crc_ = crc;
     ++next_frame_;
+    ++in_queue;
+    --free;
     progressed = true;
   }
   if (progressed) last_progress_tick_ = current_release().tick;
@@ -91,19 +193,24 @@ bool ScanSender::all_data_queued() { return next_frame_ == frames_ && room(); }
 
 void ScanSender::send_end() {
   CanFrame f = make_frame(message(id::scan_end), rt::clock_us());
-  pack_raw(f, scan_end::scan_id, id_);
-  pack_raw(f, scan_end::count, count_);
-  pack_raw(f, scan_end::crc32, crc_);
+  put_word(f, field<scan_end::scan_id>(id_) | field<scan_end::count>(count_) |
+                  field<scan_end::crc32>(crc32_final(crc_)));
   queue(f);
   ++sent_;
 }
 
-bool ScanSender::stalled() { return current_release().tick - last_progress_tick_ >= config_.stall_ticks; }
+bool ScanSender::gave_up() {
+  return overwritten_ || current_release().tick - last_progress_tick_ >= config_.stall_ticks;
+}
 
 void ScanSender::abandon() {
-  // What is still queued of this scan would only make the receiver drop it later.
+  // What is still queued of this scan would only make the receiver drop it later
+  // (it never gets the scan's end frame).
   tx_->discard_between(id::scan_begin, id::scan_end);
   ++aborted_;
+  if (overwritten_) ++overwritten_count_;
+  overwritten_ = false;
+  ranges_ = nullptr;
 }
 
 }  // namespace ugv::can

@@ -4,6 +4,9 @@
 // scans the timestamp and the data blocks, the empty line that ends a reply.
 // Bytes are only stored until their line ends; each line is judged (and a data
 // block decoded) at its LF, so the per-byte path is a store and a compare.
+// Fed from a ring with set_ring(), the bytes inside a line are not even an
+// evaluation each: only a line's first byte, its LF and an overflow are (the
+// events that can change the state), the rest is copied in a tight loop.
 //
 //           echo line                    MD/MS "99", GD/GS "00"
 //  ┌──────┐ echo ┌────────┐ status_timestamp ┌───────────┐ timestamp_ok ┌──────┐
@@ -35,6 +38,7 @@
 
 #include "machines/scip/scip_protocol.hpp"
 #include "runtime/machine.hpp"
+#include "runtime/ring.hpp"
 
 namespace ugv::scip {
 
@@ -244,7 +248,36 @@ class ScipParserCore : public rt::EventMachine<ScipParserCore, ParserState, Pars
     for (size_t i = 0; i < n; ++i) feed(bytes[i]);
   }
 
+  // The line-at-a-time input (the gps_lrf node's): at every release, up to
+  // `budget` bytes from `ring`, the bytes set_inbox(ring, budget) would take,
+  // with the same lines, events and transitions. A byte that only continues a
+  // line changes no state and is no evaluation here: the bytes of a line are
+  // copied from the ring's storage in one loop that stops at the LF (no call,
+  // no evaluation per byte).
+  // Each byte that begins a line, ends it or overflows it is an evaluation of
+  // its own, exactly as on_item() (so a transition never shares one). Use
+  // either this or set_inbox(), not both.
+  template <size_t N>
+  void set_ring(rt::Ring<uint8_t, N>* ring, uint16_t budget) {
+    ring_ = ring;
+    ring_budget_ = budget;
+    drain_ = ring == nullptr ? nullptr : &ScipParserCore::drain_ring<N>;
+  }
+  // Bytes taken through set_ring(), and releases that took their whole budget.
+  uint32_t ring_bytes() const { return ring_bytes_; }
+  uint32_t ring_budget_exhausted() const { return ring_budget_exhausted_; }
+
+  // Every release: the ring of set_ring(), if any.
+  void on_release() {
+    if (drain_ != nullptr) drain_(*this, ring_, ring_budget_);
+  }
+
   const ParserCounters& counters() const { return counters_; }
+  // Scans whose values the parser has begun to decode into the range array
+  // (counted before the first value is written): an owner that lends the
+  // array on, as the gps_lrf node does, tells by it whether the values of the
+  // scan it lent are still there.
+  uint32_t scans_begun() const { return scans_begun_; }
   uint64_t bytes() const { return line_offset_ + len_ + dropped_; }
   // The line's bit rate has changed: the bytes of the unfinished line came at
   // the old rate (noise, or at best a line's head the sensor will not finish)
@@ -258,6 +291,13 @@ class ScipParserCore : public rt::EventMachine<ScipParserCore, ParserState, Pars
   uint64_t unfinished_offset() const;
 
  private:
+  template <size_t N>
+  static void drain_ring(ScipParserCore& self, void* ring, uint16_t budget) {
+    self.take(*static_cast<rt::Ring<uint8_t, N>*>(ring), budget);
+  }
+  template <class R>
+  void take(R& ring, uint16_t budget);
+
   void line_event(uint8_t byte);
   void end_of_line();
   void overlong();
@@ -282,6 +322,11 @@ class ScipParserCore : public rt::EventMachine<ScipParserCore, ParserState, Pars
 
   Listener listener_;
   ParserCounters counters_;
+  void* ring_ = nullptr;
+  void (*drain_)(ScipParserCore& self, void* ring, uint16_t budget) = nullptr;
+  uint16_t ring_budget_ = 0;
+  uint32_t ring_bytes_ = 0;
+  uint32_t ring_budget_exhausted_ = 0;
   // The line being read: its offset in the input (bytes are counted per line,
   // not per byte), its bytes, and those of an overlong line ignored to its LF.
   uint64_t line_offset_ = 0;
@@ -308,9 +353,51 @@ class ScipParserCore : public rt::EventMachine<ScipParserCore, ParserState, Pars
   uint8_t pending_chars_ = 0;
   uint32_t pending_value_ = 0;
   uint16_t expected_ = 0;
+  uint32_t scans_begun_ = 0;
   uint16_t* ranges_;
   Scan scan_;
 };
+
+template <class R>
+void ScipParserCore::take(R& ring, uint16_t budget) {
+  uint16_t taken = 0;
+  bool evaluated = false;
+  while (taken < budget) {
+    const uint8_t* p = nullptr;
+    size_t run = ring.peek(p);
+    if (run == 0) break;
+    if (run > static_cast<size_t>(budget - taken)) run = budget - taken;
+    // Bytes that continue the line, up to its capacity: a copy that stops at
+    // the first LF (no call, no evaluation per byte).
+    const size_t room = static_cast<size_t>(cap_ - len_);
+    const size_t limit = run < room ? run : room;
+    uint8_t* out = line_ + len_;
+    size_t i = 0;
+    while (i < limit && p[i] != '\n') {
+      out[i] = p[i];
+      ++i;
+    }
+    len_ = static_cast<uint8_t>(len_ + i);
+    if (i == run) {
+      ring.drop(i);
+      taken = static_cast<uint16_t>(taken + i);
+      continue;
+    }
+    // A byte that begins, ends or overflows a line: one evaluation, as in
+    // on_item(). The ring is brought up to date first (a listener may run).
+    const uint8_t byte = p[i];
+    ring.drop(i + 1);
+    taken = static_cast<uint16_t>(taken + i + 1);
+    this->evaluate([this, byte] { line_event(byte); });
+    evaluated = true;
+  }
+  ring_bytes_ += taken;
+  if (taken == budget) ++ring_budget_exhausted_;
+  // This runs inside the release's own evaluation (on_release), which must
+  // not report the last line's transition a second time: an empty evaluation
+  // leaves it with none.
+  if (evaluated) this->evaluate([] {});
+}
 
 // The parser with a range array of its own (host tools, tests, a node that
 // does not forward scans at once).

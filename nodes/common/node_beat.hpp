@@ -12,7 +12,9 @@
 // The first heartbeat carries mode "starting", so the master sees a node that
 // has (re)booted even when the sequence happens to continue where it was.
 // Shared by every node (registered in nodes/common/node_common.cpp).
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 
 #include "machines/can/can_tx.hpp"
 #include "machines/can/message_map.hpp"
@@ -25,13 +27,36 @@ namespace ugv::nodes {
 // count times this (the boards run SysTick at 1 kHz).
 inline constexpr uint32_t kTickUs = 1000;
 
-// Stores a raw value at a signal's bit position. The position is a template
-// argument so that the message map's tables stay out of the image (pack_raw()
-// reads them, and their range checks, at run time); callers bound the value.
+namespace detail {
+// One byte of a signal: the bits of `raw` that land in data[Byte], with every
+// shift and mask a constant (can::put_bits() walks the field a bit at a time,
+// 64-bit shifts included: ~20 instructions a bit on the Cortex-M3).
+template <uint8_t Start, uint8_t Length, uint8_t Byte>
+inline void put_byte(uint8_t* data, uint64_t raw) {
+  constexpr int kShift = int{Byte} * 8 - int{Start};  // field bit at the byte's bit 0
+  constexpr int kLo = kShift < 0 ? -kShift : 0;       // first bit of the byte in the field
+  constexpr int kHiEnd = int{Start} + int{Length} - int{Byte} * 8;
+  constexpr int kHi = kHiEnd > 8 ? 8 : kHiEnd;        // one past the last
+  constexpr uint8_t kMask = static_cast<uint8_t>(((1u << kHi) - 1u) & ~((1u << kLo) - 1u));
+  const uint8_t bits = static_cast<uint8_t>(kShift >= 0 ? raw >> kShift : raw << -kShift);
+  data[Byte] = static_cast<uint8_t>((data[Byte] & ~kMask) | (bits & kMask));
+}
+template <uint8_t Start, uint8_t Length, size_t... I>
+inline void put_bytes(uint8_t* data, uint64_t raw, std::index_sequence<I...>) {
+  (put_byte<Start, Length, static_cast<uint8_t>(Start / 8 + I)>(data, raw), ...);
+}
+}  // namespace detail
+
+// Stores a raw value at a signal's bit position, as can::put_bits() does (the
+// low `Length` bits of `raw`, the frame's other bits kept). The position is a
+// template argument so that the message map's tables stay out of the image
+// (pack_raw() reads them, and their range checks, at run time) and so that
+// the store is a few constant shifts and masks per byte; callers bound the value.
 template <uint8_t Start, uint8_t Length>
 inline void put(can::CanFrame& f, uint64_t raw) {
-  static_assert(Start + Length <= 64, "signal outside the frame");
-  can::put_bits(f.data, Start, Length, raw);
+  static_assert(Length >= 1 && Start + Length <= 64, "signal outside the frame");
+  constexpr size_t kBytes = (Start + Length - 1) / 8 - Start / 8 + 1;
+  detail::put_bytes<Start, Length>(f.data, raw, std::make_index_sequence<kBytes>{});
 }
 
 // Static storage for an object that start() constructs in place: zero-filled

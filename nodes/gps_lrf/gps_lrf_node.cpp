@@ -27,9 +27,9 @@ rt::Ring<uint8_t, kLrfRing>& g_lrf_rx = g_lrf.object;
 rt::Ring<uint8_t, kLrfTxRing>& g_lrf_tx = g_lrf_out.object;
 can::CanFrame g_queue[kCanQueue];
 
-// The scan handed to the sender (which packs it at once); static, being 1.5 KiB.
-// The SCIP parser decodes each scan's ranges straight into it (it has no range
-// array of its own), so on a scan only the header is filled in.
+// The scan lent to the sender (which packs it as it sends it); static, being
+// 1.5 KiB. The SCIP parser decodes each scan's ranges straight into it (it has
+// no range array of its own), so on a scan only the header is filled in.
 Storage<can::LaserScan> g_scan_storage;
 can::LaserScan& g_scan = g_scan_storage.object;
 
@@ -147,9 +147,17 @@ void set_lrf_bitrate(void*, uint32_t bitrate) {
   if (g_board_bitrate.set != nullptr) g_board_bitrate.set(g_board_bitrate.context, bitrate);
 }
 
+// The scan lent to the sender is intact until the parser begins the next one.
+uint32_t g_lent_scan = 0;
+bool lent_scan_intact(void*) { return lrf.scans_begun() == g_lent_scan; }
+
 // A complete scan from the parser (via the driver), its ranges already in
-// g_scan: the header completes the CAN scan, which the sender packs before
-// returning (the next scan may then be decoded into the same array).
+// g_scan: the header completes the CAN scan, which is lent to the sender. It
+// packs the ranges as it queues their frames (a few per release, not all 682
+// inside the parser's release); the next reply's data begin ~70 ms after this
+// one's end, while a scan takes ~40 ms on the bus. Should the bus be slower
+// than that, the parser beginning the next scan ends the lease and the rest
+// of this one is not sent (the receiver drops it whole).
 void on_scan(void*, const scip::Scan& scan) {
   const uint8_t cluster = scan.echo.cluster == 0 ? 1 : scan.echo.cluster;  // SCIP: 0 means 1
   const uint16_t count = can::range_count(scan.echo.first_step, scan.echo.last_step, cluster);
@@ -167,7 +175,8 @@ void on_scan(void*, const scip::Scan& scan) {
   // reply_tick) is about (last_step + 1) steps after step 0.
   const uint32_t sweep_us = static_cast<uint32_t>((uint64_t{scan.echo.last_step} + 1) * 100000u / 1024u);
   g_scan.start_time_us = scan.reply_tick * kTickUs - sweep_us;
-  if (scan_sender.submit(g_scan)) {
+  g_lent_scan = lrf.scans_begun();
+  if (scan_sender.lend(g_scan, can::ScanSender::Lease{nullptr, &lent_scan_intact})) {
     ++g_scans_submitted;
   } else {
     ++g_scans_refused;  // the previous scan is still on the bus: this one is dropped
@@ -198,6 +207,7 @@ uint8_t node_mode(void*) {
 void start(uint32_t first_tick, can::CanPort port, const Config& config) {
   g_port = port;
   g_fix_seq = 0;
+  g_lent_scan = 0;
   g_fixes = g_velocities = g_scans_submitted = g_scans_refused = 0;
   // Rebuilt in place (static storage, no heap) so that a restart begins clean.
   new (&g_gps_rx) rt::Ring<uint8_t, kGpsRing>();
@@ -211,7 +221,7 @@ void start(uint32_t first_tick, can::CanPort port, const Config& config) {
   new (&beat) NodeBeat(&can_tx, can::id::gps_lrf_heartbeat, can::id::gps_lrf_status, "gps_lrf_beat");
   gps.set_inbox(&g_gps_rx, kGpsBudget);
   gps.connect(&on_sentence, nullptr);
-  lrf.set_inbox(&g_lrf_rx, kLrfBudget);
+  lrf.set_ring(&g_lrf_rx, kLrfBudget);
   g_board_bitrate = config.lrf_bitrate;
   scip::DriverConfig lrf_config = config.lrf;
   if (config.lrf_bitrate.set == nullptr) lrf_config.bitrate = 0;  // a UART that cannot follow

@@ -50,3 +50,30 @@ UGV_TEST(Ring, IndicesWrapManyTimes) {
   UGV_EXPECT_EQ(next_out, 10000u);
   UGV_EXPECT_EQ(r.overflows(), 0u);
 }
+
+UGV_TEST(Ring, PeekShowsTheOldestContiguousRunAndDropTakesIt) {
+  Ring<uint8_t, 8> r;
+  const uint8_t* p = nullptr;
+  UGV_EXPECT_EQ(r.peek(p), 0u);
+  for (uint8_t i = 0; i < 6; ++i) r.push(i);
+  UGV_ASSERT_EQ(r.peek(p), 6u);
+  UGV_EXPECT_EQ(p[0], 0);
+  UGV_EXPECT_EQ(p[5], 5);
+  r.drop(5);
+  UGV_EXPECT_EQ(r.size(), 1u);
+  for (uint8_t i = 6; i < 13; ++i) UGV_EXPECT_TRUE(r.push(i));  // 5..12: wraps the storage
+  UGV_EXPECT_FALSE(r.push(13));
+  // The run ends at the storage's end (slots 5, 6, 7), the rest follows from slot 0.
+  UGV_ASSERT_EQ(r.peek(p), 3u);
+  UGV_EXPECT_EQ(p[0], 5);
+  UGV_EXPECT_EQ(p[2], 7);
+  r.drop(3);
+  UGV_ASSERT_EQ(r.peek(p), 5u);
+  UGV_EXPECT_EQ(p[0], 8);
+  UGV_EXPECT_EQ(p[4], 12);
+  r.drop(2);
+  uint8_t v = 0;
+  UGV_ASSERT_TRUE(r.pop(v));
+  UGV_EXPECT_EQ(v, 10);  // pop and drop take from the same end
+  UGV_EXPECT_EQ(r.size(), 2u);
+}
