@@ -106,6 +106,12 @@ bool ScanSender::lend(const LaserScan& scan, const Lease& lease) {
   return true;
 }
 
+void ScanSender::pack_now() {
+  if (ranges_ == nullptr) return;
+  if (packed_ < count_) pack(count_);
+  ranges_ = nullptr;
+}
+
 bool ScanSender::ranges_ready(uint16_t stream_end) {
   if (ranges_ == nullptr || packed_ == count_) return true;
   // The ranges that fill the stream up to stream_end (12 bits each, rounded up).
@@ -162,6 +168,7 @@ void ScanSender::on_release() {
   if (!ranges_ready(static_cast<uint16_t>(stream_end < bytes ? stream_end : bytes))) return;
   // One time stamp for the frames queued together.
   const uint32_t now_us = rt::clock_us();
+  const uint32_t* const table = kCrc32Bytes.entry;
   bool progressed = false;
   // Bounded by the window.
   while (next_frame_ < frames_ && free > config_.reserve && in_queue < config_.window) {
@@ -173,11 +180,13 @@ void ScanSender::on_release() {
     f.dlc = static_cast<uint8_t>(1 + payload);
     f.time_us = now_us;
     f.data[0] = data_header(id_, next_frame_);
-    const uint8_t* src = stream_ + offset;
+    const uint8_t* src = stream_ + offset;  // packed (ranges_ready)
     uint32_t crc = crc_;
-    for (uint8_t i = 0; i < payload; ++i) {
-      f.data[1 + i] = src[i];
-      crc = (crc >> 8) ^ kCrc32Bytes.entry[(crc ^ src[i]) & 0xFFu];
+    uint8_t* dst = f.data + 1;
+    for (const uint8_t* end = src + payload; src != end; ++src, ++dst) {
+      const uint8_t b = *src;
+      *dst = b;
+      crc = (crc >> 8) ^ table[(crc ^ b) & 0xFFu];
     }
     if (!queue(f)) break;
     crc_ = crc;

@@ -23,7 +23,9 @@
 // packed into the stream as the frames that carry them are queued, so that the
 // packing is spread over the sending releases like the CRC. Before each packing
 // the sender asks the lease whether the array still holds this scan; once the
-// lender has begun to write the next one, what is left is not sent (abort).
+// lender has begun to write the next one, what is left is not sent (abort). A
+// lender that knows when it will reuse its array calls pack_now() first, and
+// the scan goes out whole.
 //
 // Why "no frame of the previous scan still queued": scan_begin has a lower id than
 // scan_data, so a begin queued early would overtake the previous scan's last data
@@ -69,6 +71,9 @@ class ScanSender final : public rt::PolledMachine<ScanSender, ScanSenderState> {
   // As submit(), but the ranges are read from scan.range_mm as the frames are
   // queued, while lease.intact() holds (see Lending above).
   bool lend(const LaserScan& scan, const Lease& lease);
+  // The lender needs its array back: what is left of a lent scan is packed now
+  // (nothing to do for a scan packed already).
+  void pack_now();
 
   void on_release();
 

@@ -414,6 +414,7 @@ bool ScipParserCore::begin_data(bool has_timestamp, uint64_t offset) {
     go(E::status_bad);
     return false;
   }
+  if (reuse_hook_ != nullptr) reuse_hook_(reuse_context_);
   ++scans_begun_;
   width_ = range_width(echo_.command);
   sums_ = protocol_ == Protocol::Scip20;

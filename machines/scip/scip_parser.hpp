@@ -278,6 +278,13 @@ class ScipParserCore : public rt::EventMachine<ScipParserCore, ParserState, Pars
   // array on, as the gps_lrf node does, tells by it whether the values of the
   // scan it lent are still there.
   uint32_t scans_begun() const { return scans_begun_; }
+  // Called when a scan's values are about to be decoded into the range array
+  // (at its status line, before the first value is written): an owner that has
+  // lent the array on takes it back here. It must not feed this parser.
+  void set_reuse_hook(void (*hook)(void* context), void* context) {
+    reuse_hook_ = hook;
+    reuse_context_ = context;
+  }
   uint64_t bytes() const { return line_offset_ + len_ + dropped_; }
   // The line's bit rate has changed: the bytes of the unfinished line came at
   // the old rate (noise, or at best a line's head the sensor will not finish)
@@ -354,6 +361,8 @@ class ScipParserCore : public rt::EventMachine<ScipParserCore, ParserState, Pars
   uint32_t pending_value_ = 0;
   uint16_t expected_ = 0;
   uint32_t scans_begun_ = 0;
+  void (*reuse_hook_)(void* context) = nullptr;
+  void* reuse_context_ = nullptr;
   uint16_t* ranges_;
   Scan scan_;
 };

@@ -60,7 +60,9 @@ void on_sentence(void*, const nmea::Event& event) {
     return;  // a GPS sentence on the compass line: not ours to send
   }
   // 0.01° steps in [0, 36000): 359.996° rounds to 360.00, which is sent as 0.00.
-  int64_t raw = can::detail::round_to_int(heading * 100.0) % 36000;
+  // The heading lies in [0, 360]: 32 bits hold the steps (a 64-bit remainder is
+  // a library call on the Cortex-M3).
+  int32_t raw = static_cast<int32_t>(can::detail::round_to_int(heading * 100.0)) % 36000;
   if (raw < 0) raw += 36000;
   can::CanFrame f;
   f.id = can::id::compass_heading;

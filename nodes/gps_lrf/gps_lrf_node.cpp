@@ -43,9 +43,9 @@ NodeBeat beat{&can_tx, can::id::gps_lrf_heartbeat, can::id::gps_lrf_status, "gps
 //                      slot     period  phase  budget_us  machines
 constexpr rt::SlotDecl kSlots[] = {
     {"gps_uart",      1,      0,     200,  {&gps}},
-    {"lrf_uart",      1,      0,     400,  {&lrf, &driver}},
     {"scan_tx",       1,      0,     100,  {&scan_sender}},
     {"can_tx",        1,      0,      50,  {&can_tx}},
+    {"lrf_uart",      2,      1,     400,  {&lrf, &driver}},
     {"heartbeat",   100,      5,      50,  {&beat}},
 };
 static_assert(rt::valid_schedule(kSlots));
@@ -59,11 +59,13 @@ uint32_t g_velocities = 0;
 uint32_t g_scans_submitted = 0;
 uint32_t g_scans_refused = 0;
 
-// Degrees in 0.01° steps in [0, 36000): 360.00 is sent as 0.00.
-int64_t centidegrees(double deg) {
-  int64_t raw = can::detail::round_to_int(deg * 100.0) % 36000;
+// Degrees in 0.01° steps in [0, 36000): 360.00 is sent as 0.00. The parser
+// bounds the course to [0, 360], so 32-bit arithmetic holds the steps (a 64-bit
+// remainder is a library call on the Cortex-M3).
+uint32_t centidegrees(double deg) {
+  int32_t raw = static_cast<int32_t>(can::detail::round_to_int(deg * 100.0)) % 36000;
   if (raw < 0) raw += 36000;
-  return raw;
+  return static_cast<uint32_t>(raw);
 }
 
 template <uint16_t Id>
@@ -76,10 +78,12 @@ can::CanFrame frame(uint32_t time_us) {
   return f;
 }
 
-// Rounds value / step to the nearest integer and clips it to [lo, hi] (the
-// signal's range, from the message map at compile time).
-int64_t quantise(double value, double step, int64_t lo, int64_t hi) {
-  const int64_t raw = can::detail::round_to_int(value / step);
+// Rounds value · steps_per_unit (the reciprocal of the signal's step: 1e7, 100,
+// 10 are exact doubles, and a product costs the soft-float library a fraction
+// of a quotient) to the nearest integer and clips it to [lo, hi] (the signal's
+// range, from the message map at compile time).
+int64_t quantise(double value, double steps_per_unit, int64_t lo, int64_t hi) {
+  const int64_t raw = can::detail::round_to_int(value * steps_per_unit);
   return raw < lo ? lo : (raw > hi ? hi : raw);
 }
 
@@ -95,8 +99,8 @@ void send_gga(const nmea::Gga& g, uint32_t sample_us) {
   // Position only with a fix (the parser checked the degrees' ranges).
   if (g.has_position) {
     can::CanFrame p = frame<can::id::gps_position>(sample_us);
-    put<UGV_SIG(gp, latitude_deg)>(p, static_cast<uint64_t>(quantise(g.lat_deg, 1e-7, -900000000, 900000000)));
-    put<UGV_SIG(gp, longitude_deg)>(p, static_cast<uint64_t>(quantise(g.lon_deg, 1e-7, -1800000000, 1800000000)));
+    put<UGV_SIG(gp, latitude_deg)>(p, static_cast<uint64_t>(quantise(g.lat_deg, 1e7, -900000000, 900000000)));
+    put<UGV_SIG(gp, longitude_deg)>(p, static_cast<uint64_t>(quantise(g.lon_deg, 1e7, -1800000000, 1800000000)));
     put<UGV_SIG(gp, fix_parity)>(p, seq & 1u);
     can_tx.send(p);
   }
@@ -109,9 +113,9 @@ void send_gga(const nmea::Gga& g, uint32_t sample_us) {
   can::CanFrame s = frame<can::id::gps_status>(sample_us);
   put<UGV_SIG(gs, quality)>(s, g.quality <= 8 ? g.quality : 0);
   put<UGV_SIG(gs, satellites)>(s, g.has_satellites ? (g.satellites > 63 ? 63 : g.satellites) : 0);
-  put<UGV_SIG(gs, hdop)>(s, static_cast<uint64_t>(g.has_hdop ? quantise(g.hdop, 0.01, 0, 16383) : 0));
-  put<UGV_SIG(gs, diff_age_s)>(s, static_cast<uint64_t>(g.has_diff_age ? quantise(g.diff_age_s, 0.1, 0, 4095) : 0));
-  put<UGV_SIG(gs, altitude_m)>(s, static_cast<uint64_t>(g.has_altitude ? quantise(g.altitude_m, 0.1, -10000, 180000) : 0));
+  put<UGV_SIG(gs, hdop)>(s, static_cast<uint64_t>(g.has_hdop ? quantise(g.hdop, 100.0, 0, 16383) : 0));
+  put<UGV_SIG(gs, diff_age_s)>(s, static_cast<uint64_t>(g.has_diff_age ? quantise(g.diff_age_s, 10.0, 0, 4095) : 0));
+  put<UGV_SIG(gs, altitude_m)>(s, static_cast<uint64_t>(g.has_altitude ? quantise(g.altitude_m, 10.0, -10000, 180000) : 0));
   put<UGV_SIG(gs, fix_seq)>(s, seq);
   can_tx.send(s);
   ++g_fixes;
@@ -121,7 +125,7 @@ void send_rmc(const nmea::Rmc& r, uint32_t sample_us) {
   if (!r.fix() || !r.has_speed) return;  // no valid motion to report
   namespace gv = can::gps_velocity;
   can::CanFrame v = frame<can::id::gps_velocity>(sample_us);
-  put<UGV_SIG(gv, speed_mps)>(v, static_cast<uint64_t>(quantise(r.speed_kn * (1852.0 / 3600.0), 0.01, 0, 65535)));
+  put<UGV_SIG(gv, speed_mps)>(v, static_cast<uint64_t>(quantise(r.speed_kn, 185200.0 / 3600.0, 0, 65535)));
   // Course is undefined at rest; some receivers leave it empty: sent as 0.
   put<UGV_SIG(gv, course_deg)>(v, static_cast<uint64_t>(r.has_course ? centidegrees(r.course_deg) : 0));
   put<UGV_SIG(gv, sample_time_us)>(v, sample_us);
@@ -147,17 +151,20 @@ void set_lrf_bitrate(void*, uint32_t bitrate) {
   if (g_board_bitrate.set != nullptr) g_board_bitrate.set(g_board_bitrate.context, bitrate);
 }
 
-// The scan lent to the sender is intact until the parser begins the next one.
+// The scan lent to the sender is intact until the parser begins the next one;
+// the parser says so before it writes a value (reclaim), and the sender then
+// packs what it has not packed yet.
 uint32_t g_lent_scan = 0;
 bool lent_scan_intact(void*) { return lrf.scans_begun() == g_lent_scan; }
+void reclaim_ranges(void*) { scan_sender.pack_now(); }
 
 // A complete scan from the parser (via the driver), its ranges already in
 // g_scan: the header completes the CAN scan, which is lent to the sender. It
 // packs the ranges as it queues their frames (a few per release, not all 682
-// inside the parser's release); the next reply's data begin ~70 ms after this
-// one's end, while a scan takes ~40 ms on the bus. Should the bus be slower
-// than that, the parser beginning the next scan ends the lease and the rest
-// of this one is not sent (the receiver drops it whole).
+// inside the parser's release): at 750000 baud the next reply begins ~70 ms
+// after this one's end, while a scan takes ~40 ms on the bus, so reclaim finds
+// nothing left to pack; at 115200 replies follow each other at once and the
+// rest is packed at the next reply's status line.
 void on_scan(void*, const scip::Scan& scan) {
   const uint8_t cluster = scan.echo.cluster == 0 ? 1 : scan.echo.cluster;  // SCIP: 0 means 1
   const uint16_t count = can::range_count(scan.echo.first_step, scan.echo.last_step, cluster);
@@ -218,10 +225,17 @@ void start(uint32_t first_tick, can::CanPort port, const Config& config) {
   new (&lrf) scip::ScipParserCore(g_scan.range_mm, "lrf_scip");
   new (&can_tx) can::CanTx(g_queue, can::CanPort{nullptr, &forward}, "gps_lrf_can_tx");
   new (&scan_sender) can::ScanSender(&can_tx, "lrf_scan_sender");
+  // At most three frames leave per tick (three mailboxes) and the sender tops
+  // its window up every tick: four queued scan frames keep the mailboxes full,
+  // and each frame queued shifts fewer frames in the priority queue.
+  can::ScanSender::Config scan_config;
+  scan_config.window = kScanWindow;
+  scan_sender.configure(scan_config);
   new (&beat) NodeBeat(&can_tx, can::id::gps_lrf_heartbeat, can::id::gps_lrf_status, "gps_lrf_beat");
   gps.set_inbox(&g_gps_rx, kGpsBudget);
   gps.connect(&on_sentence, nullptr);
   lrf.set_ring(&g_lrf_rx, kLrfBudget);
+  lrf.set_reuse_hook(&reclaim_ranges, nullptr);
   g_board_bitrate = config.lrf_bitrate;
   scip::DriverConfig lrf_config = config.lrf;
   if (config.lrf_bitrate.set == nullptr) lrf_config.bitrate = 0;  // a UART that cannot follow

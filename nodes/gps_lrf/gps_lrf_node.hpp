@@ -23,14 +23,18 @@ namespace ugv::nodes::gps_lrf {
 inline constexpr size_t kGpsRing = 64;
 inline constexpr uint16_t kGpsBudget = 32;
 // LRF at 750000 baud (what the driver switches the line to): 75 bytes/ms,
-// drained 128 per tick (1.7 times the line, so a late release is caught up
-// within two ticks); the ring covers 6.8 ms of line, a release late by five
-// ticks and more (at 115200: 44 ms).
+// drained every other tick, 256 per release (1.7 times the line, so a late
+// release is caught up within two releases); the ring covers 6.8 ms of line,
+// a release late by two periods and more (at 115200: 44 ms). Every other tick
+// because the parser and the driver cost ~450 instructions a release even
+// with nothing to do, and a line's bytes are copied, not evaluated, one by one.
 inline constexpr size_t kLrfRing = 512;
-inline constexpr uint16_t kLrfBudget = 128;
+inline constexpr uint16_t kLrfBudget = 256;
 // Commands are at most 16 bytes and the driver awaits each answer: room for two.
 inline constexpr size_t kLrfTxRing = 32;
-// Scan window (8) + reserve (4) for GPS, heartbeat and status frames.
+// Scan frames queued at once (see start()); the queue holds them and always
+// has room for the GPS, heartbeat and status frames of a tick besides.
+inline constexpr uint8_t kScanWindow = 4;
 inline constexpr uint16_t kCanQueue = 12;
 
 struct Config {

@@ -311,6 +311,110 @@ UGV_TEST(CanScanSender, AbortsWhenStuck) {
 }
 
 namespace {
+// The lender's side of a lease: its array holds the lent scan while `intact`.
+struct Lender {
+  bool intact = true;
+  static bool check(void* self) { return static_cast<Lender*>(self)->intact; }
+};
+
+// Sends the scan in g_scan through `sender` into `w` (three mailboxes a tick),
+// lent (its ranges packed as their frames are queued) or submitted (packed at
+// once); `overwrite_after`: the lender reuses its array after that many ticks.
+void send_with(ScanSender& sender, CanTx& tx, Wire& w, bool lend, Lender& lender, int overwrite_after = -1) {
+  g_current = &w;
+  if (lend) {
+    UGV_ASSERT_TRUE(sender.lend(g_scan, ScanSender::Lease{&lender, &Lender::check}));
+  } else {
+    UGV_ASSERT_TRUE(sender.submit(g_scan));
+  }
+  for (int t = 0; t < 400; ++t) {
+    if (t == overwrite_after) lender.intact = false;
+    w.free = 3;
+    sender.step(static_cast<uint32_t>(t));
+    tx.step(static_cast<uint32_t>(t));
+    if (!sender.busy() && tx.queued() == 0) break;
+  }
+}
+}  // namespace
+
+// A lent scan goes out in exactly the frames of the same scan submitted, and
+// arrives whole, although its ranges are packed only as they are sent: the
+// lender may change its array once the last data frame is queued.
+UGV_TEST(CanScanSender, LentScanGivesTheFramesOfASubmittedOne) {
+  static CanFrame storage[12];
+  static CanTx tx(storage, CanPort{nullptr, &to_current}, "lend.tx");
+  static ScanSender submitted(&tx, "lend.submitted");
+  static ScanSender lent(&tx, "lend.lent");
+  static Wire a, b;
+  a = Wire{};
+  b = Wire{};
+  Lender lender;
+  for (uint16_t count : {uint16_t{682}, uint16_t{14}, uint16_t{15}, uint16_t{1}}) {
+    LaserScan& s = g_scan;
+    s = LaserScan{};
+    test::room_scan(s);
+    s.last_step = static_cast<uint16_t>(s.first_step + count - 1);
+    s.count = count;
+    a.count = b.count = 0;
+    send_with(submitted, tx, a, false, lender);
+    send_with(lent, tx, b, true, lender);
+    UGV_ASSERT_EQ(a.count, 2 + data_frame_count(count));
+    UGV_ASSERT_EQ(b.count, a.count);
+    for (int i = 0; i < a.count; ++i) {
+      UGV_ASSERT_EQ(b.frames[i].id, a.frames[i].id);
+      UGV_ASSERT_EQ(b.frames[i].dlc, a.frames[i].dlc);
+      for (int k = 1; k < 8; ++k) UGV_ASSERT_EQ(b.frames[i].data[k], a.frames[i].data[k]);
+    }
+    static ScanReceiver rx("lend.rx");
+    static Sink sink;
+    rx.set_sink(&Sink::on, &sink);
+    const int before = sink.scans;
+    feed_all(rx, b);
+    UGV_ASSERT_EQ(sink.scans, before + 1);
+    for (uint16_t i = 0; i < count; ++i) UGV_ASSERT_EQ(sink.last.range_mm[i], decode_range(encode_range(s.range_mm[i])));
+  }
+  UGV_EXPECT_EQ(lent.scans_sent(), 4u);
+  UGV_EXPECT_EQ(lent.scans_aborted(), 0u);
+}
+
+// Once the lender begins to overwrite its array, what is left of the lent scan
+// is not sent: the scan is aborted, its queued frames discarded, and the
+// receiver, which never gets its end frame, drops it whole; the next scan goes.
+UGV_TEST(CanScanSender, LentScanOverwrittenIsAborted) {
+  static CanFrame storage[12];
+  static CanTx tx(storage, CanPort{nullptr, &to_current}, "overwrite.tx");
+  static ScanSender sender(&tx, "overwrite.sender");
+  static Wire w;
+  w = Wire{};
+  LaserScan& s = g_scan;
+  s = LaserScan{};
+  test::room_scan(s);
+  Lender lender;
+  send_with(sender, tx, w, true, lender, 10);
+  UGV_EXPECT_EQ(sender.scans_aborted(), 1u);
+  UGV_EXPECT_EQ(sender.scans_overwritten(), 1u);
+  UGV_EXPECT_EQ(sender.scans_sent(), 0u);
+  UGV_EXPECT_TRUE(sender.state() == ScanSenderState::Idle);
+  UGV_EXPECT_TRUE(w.count > 1 && w.count < 149);  // begin and the first data frames left
+  for (int i = 0; i < w.count; ++i) UGV_ASSERT_TRUE(w.frames[i].id != id::scan_end);
+  static ScanReceiver rx("overwrite.rx");
+  static Sink sink;
+  rx.set_sink(&Sink::on, &sink);
+  feed_all(rx, w);
+  UGV_EXPECT_EQ(sink.scans, 0);
+  // The next scan, lent while the array holds it, goes out whole.
+  lender.intact = true;
+  w = Wire{};
+  send_with(sender, tx, w, true, lender);
+  UGV_EXPECT_EQ(sender.scans_sent(), 1u);
+  UGV_EXPECT_EQ(w.count, 149);
+  feed_all(rx, w);
+  UGV_EXPECT_EQ(sink.scans, 1);
+  // A lease without its check is no lease.
+  UGV_EXPECT_FALSE(sender.lend(s, ScanSender::Lease{}));
+}
+
+namespace {
 // A 14-range scan: begin, 3 data frames (8, 8, 7 bytes), end — 5 frames.
 void short_scan_frames(Wire& w) {
   LaserScan& s = g_scan;

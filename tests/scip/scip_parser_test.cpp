@@ -666,3 +666,160 @@ TEST(ScipParser, DecodesIntoALentRangeArray) {
   for (size_t i = 0; i < ranges.size(); ++i) ASSERT_EQ(lent[i], ranges[i]) << i;
   EXPECT_EQ(ranges_of(r.scans[0]), ranges);
 }
+
+namespace {
+
+// Block j of a 682-step MD data reply: after the echo (16), status (4) and
+// timestamp (6) lines, 66 bytes a block (64 characters, the sum, LF).
+size_t block_at(size_t j) { return 16 + 4 + 6 + 66 * j; }
+// Puts character `c` at `i` of block j and makes the block's sum right again.
+void set_char(std::string& reply, size_t j, size_t i, char c) {
+  reply[block_at(j) + i] = c;
+  uint32_t sum = 0;
+  for (size_t k = 0; k < 64; ++k) sum += static_cast<uint8_t>(reply[block_at(j) + k]);
+  reply[block_at(j) + 64] = static_cast<char>((sum & 0x3F) + 0x30);
+}
+
+// Feeds `capture` through a ring of N bytes, `chunk` bytes pushed per release,
+// into `rig`'s parser either byte by byte (set_inbox: one evaluation a byte) or
+// a line at a time (set_ring).
+template <size_t N>
+void through_ring(Rig& rig, const std::string& capture, size_t chunk, uint16_t budget, bool lines) {
+  ugv::rt::Ring<uint8_t, N> ring;
+  if (lines) {
+    rig.p.set_ring(&ring, budget);
+  } else {
+    rig.p.set_inbox(&ring, budget);
+  }
+  size_t at = 0;
+  uint32_t tick = 0;
+  while (at < capture.size() || !ring.empty()) {
+    for (size_t k = 0; k < chunk && at < capture.size() && ring.push(static_cast<uint8_t>(capture[at])); ++k) ++at;
+    rig.p.release(ugv::rt::Release{tick++, 1, 0});
+  }
+  rig.p.set_ring<N>(nullptr, 0);
+  rig.p.set_inbox(nullptr, 0);
+}
+
+// Every kind of line the fast path copies and then judges: good scans, a bad
+// block sum, a character outside 0x30..0x6F inside a block, a block with a lost
+// LF (two blocks in one line: overlong), garbage, an overlong line between
+// replies, a reply cut off by the next echo, info lines, SCIP 1.1.
+std::string mixed_capture() {
+  std::string capture;
+  capture += kMdAck;
+  for (uint32_t k = 0; k < 3; ++k) capture += scan_reply(kMdEcho, 100 * k, pattern(682, 5600, k));
+  capture += "noise\n";
+  std::string bad_sum = scan_reply(kMdEcho, 400, pattern(682));
+  bad_sum[16 + 4 + 6 + 64] ^= 1;  // first block's sum
+  capture += bad_sum;
+  std::string bad_char = scan_reply(kMdEcho, 410, pattern(682));
+  set_char(bad_char, 1, 10, '~');  // inside the second block, its sum right
+  capture += bad_char;
+  std::string lost_lf = scan_reply(kMdEcho, 420, pattern(682));
+  lost_lf.erase(block_at(3) + 65, 1);  // the fourth block runs into the fifth
+  capture += lost_lf;
+  capture += scan_reply(kMdEcho, 430, pattern(682, 5600, 7));
+  capture += simple_reply("BM", "01");
+  capture += g11_reply(0, 768, 1, pattern(769, 4095));
+  capture += "PP\n00P\nDMIN:20;4\n\n";
+  capture += scan_reply(gd_echo("GS", 0, 768, 3), 5, pattern(257, 4095));
+  capture += scan_reply(kMdEcho, 500, pattern(682)).substr(0, 300);  // cut off
+  capture += std::string(200, 'x') + "\n";
+  capture += scan_reply(kMdEcho, 600, pattern(682, 5600, 3));
+  capture += "MD0044072501000\n99b\n";
+  return capture;
+}
+
+}  // namespace
+
+// set_ring() takes the same bytes as set_inbox() with the same budget, and
+// gives the same events at the same ticks, the same counters and state, while
+// the bytes inside a line are no evaluation: the ring's storage wraps inside
+// lines and the budget ends releases inside lines and at their LF.
+TEST(ScipParser, LineAtATimeRingEqualsByteByByte) {
+  const std::string capture = mixed_capture();
+  struct Case {
+    size_t chunk;
+    uint16_t budget;
+  };
+  for (const Case c : {Case{75, 128}, Case{150, 256}, Case{7, 5}, Case{64, 64}, Case{33, 1}}) {
+    SCOPED_TRACE("chunk " + std::to_string(c.chunk) + " budget " + std::to_string(c.budget));
+    Rig bytes, lines;
+    through_ring<64>(bytes, capture, c.chunk, c.budget, false);
+    through_ring<64>(lines, capture, c.chunk, c.budget, true);
+    EXPECT_GE(lines.r.scans.size(), 5u);
+    EXPECT_EQ(bytes.r.scans.size(), lines.r.scans.size());
+    EXPECT_EQ(bytes.r.log_with_ticks, lines.r.log_with_ticks);
+    EXPECT_EQ(bytes.p.bytes(), capture.size());
+    EXPECT_EQ(lines.p.bytes(), capture.size());
+    EXPECT_EQ(lines.p.ring_bytes(), capture.size());
+    EXPECT_EQ(bytes.p.state_index(), lines.p.state_index());
+    EXPECT_EQ(bytes.p.counters().sum_errors, lines.p.counters().sum_errors);
+    EXPECT_EQ(bytes.p.counters().framing_errors, lines.p.counters().framing_errors);
+    EXPECT_EQ(bytes.p.counters().status_errors, lines.p.counters().status_errors);
+    EXPECT_EQ(bytes.p.transitions_fired(), lines.p.transitions_fired());
+    EXPECT_EQ(lines.p.transitions_refused(), 0u);  // never two transitions in one evaluation
+    EXPECT_EQ(bytes.p.budget_exhausted(), lines.p.ring_budget_exhausted());
+    // Far fewer evaluations than bytes: only the lines' first bytes, LFs and overflows.
+    EXPECT_EQ(lines.p.items_evaluated(), 0u);
+    EXPECT_EQ(bytes.p.items_evaluated(), capture.size());
+  }
+}
+
+// A corrupted line taken a line at a time is reported and its scan dropped,
+// never decoded into a value that is passed on.
+TEST(ScipParser, LineAtATimeDropsCorruptedLines) {
+  const auto ranges = pattern(682);
+  std::string bad_sum = scan_reply(kMdEcho, 1, ranges);
+  bad_sum[block_at(5) + 64] ^= 2;  // sixth block's sum
+  std::string bad_char = scan_reply(kMdEcho, 2, ranges);
+  set_char(bad_char, 2, 3, 0x7F);  // outside 0x30..0x6F, the block's sum right
+  std::string lost_lf = scan_reply(kMdEcho, 3, ranges);
+  lost_lf.erase(block_at(0) + 65, 1);
+  Rig t;
+  through_ring<512>(t, bad_sum + bad_char + lost_lf + scan_reply(kMdEcho, 4, ranges), 75, 128, true);
+  ASSERT_EQ(t.r.scans.size(), 1u);  // only the intact one
+  EXPECT_EQ(t.r.scans[0].timestamp_ms, 4u);
+  EXPECT_EQ(ranges_of(t.r.scans[0]), ranges);
+  EXPECT_EQ(t.p.counters().sum_errors, 1u);
+  EXPECT_EQ(t.p.counters().framing_errors, 2u);  // the character, the overlong line
+  ASSERT_EQ(t.r.errors.size(), 3u);
+  EXPECT_EQ(t.r.errors[0].kind, ErrorKind::Sum);
+  EXPECT_EQ(t.r.errors[1].framing, Framing::Character);
+  EXPECT_EQ(t.r.errors[2].framing, Framing::Overlong);
+}
+
+// The owner of a lent range array hears of its reuse before the next scan's
+// first value is written (at the status line), so it can take back what it
+// lent; a scan that fails counts as begun too.
+TEST(ScipParser, ReuseHookComesBeforeTheArrayIsWritten) {
+  static uint16_t lent[kMaxReturns] = {};
+  ScipParserCore p(lent);
+  Recorder r;
+  p.connect(r.listener());
+  struct Owner {
+    const uint16_t* array;
+    std::vector<uint16_t> seen;  // the array's first value at each call
+    int calls = 0;
+    static void reuse(void* self) {
+      auto* o = static_cast<Owner*>(self);
+      ++o->calls;
+      o->seen.push_back(o->array[0]);
+    }
+  } owner{lent, {}, 0};
+  p.set_reuse_hook(&Owner::reuse, &owner);
+  const auto first = pattern(682, 5600, 1), second = pattern(682, 5600, 2);
+  ASSERT_NE(first[0], second[0]);
+  feed(p, kMdAck);
+  EXPECT_EQ(owner.calls, 0);  // an acknowledgement carries no values
+  std::string broken = scan_reply(kMdEcho, 1, first);
+  broken[16 + 4 + 6 + 66 + 64] ^= 1;  // second block's sum: the first block is written
+  feed(p, broken + scan_reply(kMdEcho, 2, first) + scan_reply(kMdEcho, 3, second).substr(0, 16 + 4));
+  EXPECT_EQ(p.scans_begun(), 3u);
+  ASSERT_EQ(owner.calls, 3);
+  EXPECT_EQ(owner.seen[0], 0);          // nothing written yet
+  EXPECT_EQ(owner.seen[2], first[0]);   // the complete scan still there at the next status line
+  ASSERT_EQ(r.scans.size(), 1u);
+  EXPECT_EQ(ranges_of(r.scans[0]), first);
+}
