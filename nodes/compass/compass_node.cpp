@@ -23,11 +23,15 @@ nmea::NmeaParser parser{nmea::Config{}, "compass_nmea"};
 can::CanTx can_tx{g_queue, can::CanPort{nullptr, &forward}, "compass_can_tx"};
 NodeBeat beat{&can_tx, can::id::compass_heartbeat, can::id::compass_status, "compass_beat"};
 
+// Budgets: the worst release measured on the target (Cortex-M3 at 25 MHz, one
+// instruction a cycle: `ugv pil thesis-obstacle-1`, the whole mission) plus
+// 50 %, rounded up to 10 µs: uart 1 200 instructions (48 µs), can_tx 300
+// (12 µs), heartbeat 525 (21 µs, with the status frame).
 //                      slot     period  phase  budget_us  machines
 constexpr rt::SlotDecl kSlots[] = {
-    {"uart",          1,      0,     200,  {&parser}},
-    {"can_tx",        1,      0,      50,  {&can_tx}},
-    {"heartbeat",   100,      5,      50,  {&beat}},
+    {"uart",          1,      0,      80,  {&parser}},
+    {"can_tx",        1,      0,      20,  {&can_tx}},
+    {"heartbeat",   100,      5,      40,  {&beat}},
 };
 static_assert(rt::valid_schedule(kSlots));
 

@@ -40,13 +40,19 @@ can::CanTx can_tx{g_queue, can::CanPort{nullptr, &forward}, "gps_lrf_can_tx"};
 can::ScanSender scan_sender{&can_tx, "lrf_scan_sender"};
 NodeBeat beat{&can_tx, can::id::gps_lrf_heartbeat, can::id::gps_lrf_status, "gps_lrf_beat"};
 
+// Budgets: the worst release measured on the target (Cortex-M3 at 25 MHz, one
+// instruction a cycle: `ugv pil thesis-obstacle-1`, the whole mission) plus
+// 50 %, rounded up to 10 µs: gps_uart 3 850 instructions (154 µs), scan_tx
+// 1 500 (60 µs), can_tx 500 (20 µs), lrf_uart 3 900 (156 µs), heartbeat 600
+// (24 µs, with the status frame). The slots of one tick add up to 640 µs at most (600 in
+// the odd ticks, where lrf_uart runs, 40 more in every 100th).
 //                      slot     period  phase  budget_us  machines
 constexpr rt::SlotDecl kSlots[] = {
-    {"gps_uart",      1,      0,     200,  {&gps}},
-    {"scan_tx",       1,      0,     100,  {&scan_sender}},
-    {"can_tx",        1,      0,      50,  {&can_tx}},
-    {"lrf_uart",      2,      1,     400,  {&lrf, &driver}},
-    {"heartbeat",   100,      5,      50,  {&beat}},
+    {"gps_uart",      1,      0,     240,  {&gps}},
+    {"scan_tx",       1,      0,      90,  {&scan_sender}},
+    {"can_tx",        1,      0,      30,  {&can_tx}},
+    {"lrf_uart",      2,      1,     240,  {&lrf, &driver}},
+    {"heartbeat",   100,      5,      40,  {&beat}},
 };
 static_assert(rt::valid_schedule(kSlots));
 
