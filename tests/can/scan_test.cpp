@@ -349,7 +349,8 @@ UGV_TEST(CanScanSender, LentScanGivesTheFramesOfASubmittedOne) {
   a = Wire{};
   b = Wire{};
   Lender lender;
-  for (uint16_t count : {uint16_t{682}, uint16_t{14}, uint16_t{15}, uint16_t{1}}) {
+  const uint16_t counts[] = {682, 14, 15, 1};
+  for (uint16_t count : counts) {
     LaserScan& s = g_scan;
     s = LaserScan{};
     test::room_scan(s);
