@@ -98,4 +98,12 @@ if(TARGET compass_node_pil AND TARGET gps_lrf_node_pil AND TARGET master_node_pi
             -DOUT=${CMAKE_BINARY_DIR}/pil-compare -DSCENARIO=thesis-obstacle-1 ${pil_limit}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_pil_sim.cmake)
   set_tests_properties(target.pil_thesis_obstacle_1_matches_sim PROPERTIES TIMEOUT 600)
+  # The sensor nodes' cost on the target over the first 10 s of thesis-obstacle-1
+  # (~3 wall seconds): at most 150 000 instructions per LRF scan (decoded and
+  # packed), no compass or gps_lrf slot over its budget.
+  add_test(NAME target.pil_sensor_nodes_within_budget
+    COMMAND ${CMAKE_COMMAND} -DUGV=${UGV_HOST_BUILD_DIR}/tools/ugv -DIMAGES=${pil_images}
+            -DOUT=${CMAKE_BINARY_DIR}/pil-sensor-cost -DSCENARIO=thesis-obstacle-1 -DTIME_LIMIT=10
+            -DMAX_PER_SCAN=150000 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_sensor_node_cost.cmake)
+  set_tests_properties(target.pil_sensor_nodes_within_budget PROPERTIES TIMEOUT 300)
 endif()
