@@ -226,3 +226,50 @@ TEST(GpsLrfNode, HeartbeatStatusAndBadScans) {
   node::format_status(out);
   EXPECT_NE(std::string(out.c_str()).find("gps_lrf node"), std::string::npos);
 }
+
+namespace {
+// put<Start, Length>() against can::put_bits() on frames full of other bits,
+// with values wider than the field (only its low Length bits go in).
+template <uint8_t Start, uint8_t Length>
+void expect_put_as_put_bits(uint32_t seed) {
+  uint64_t x = seed * 0x9E3779B97F4A7C15ull + 1;
+  for (int k = 0; k < 200; ++k) {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    can::CanFrame a;
+    for (int i = 0; i < 8; ++i) a.data[i] = static_cast<uint8_t>(x >> (8 * i));
+    can::CanFrame b = a;
+    const uint64_t raw = x * 0xD1342543DE82EF95ull;
+    ugv::nodes::put<Start, Length>(a, raw);
+    can::put_bits(b.data, Start, Length, raw);
+    for (int i = 0; i < 8; ++i) ASSERT_EQ(a.data[i], b.data[i]) << int{Start} << "+" << int{Length} << " byte " << i;
+  }
+}
+}  // namespace
+
+// Every position the nodes store a signal at, and the edges of the frame.
+TEST(NodeSignals, PutStoresExactlyWhatPutBitsStores) {
+  expect_put_as_put_bits<0, 32>(1);
+  expect_put_as_put_bits<32, 16>(2);
+  expect_put_as_put_bits<48, 8>(3);
+  expect_put_as_put_bits<56, 4>(4);
+  expect_put_as_put_bits<0, 31>(5);
+  expect_put_as_put_bits<31, 1>(6);
+  expect_put_as_put_bits<32, 32>(7);
+  expect_put_as_put_bits<0, 4>(8);
+  expect_put_as_put_bits<4, 6>(9);
+  expect_put_as_put_bits<10, 14>(10);
+  expect_put_as_put_bits<24, 12>(11);
+  expect_put_as_put_bits<36, 20>(12);
+  expect_put_as_put_bits<56, 5>(13);
+  expect_put_as_put_bits<32, 27>(14);
+  expect_put_as_put_bits<59, 5>(15);
+  expect_put_as_put_bits<0, 16>(16);
+  expect_put_as_put_bits<16, 16>(17);
+  expect_put_as_put_bits<3, 1>(18);
+  expect_put_as_put_bits<5, 59>(19);
+  expect_put_as_put_bits<0, 64>(20);
+  expect_put_as_put_bits<63, 1>(21);
+  expect_put_as_put_bits<48, 2>(22);
+}
