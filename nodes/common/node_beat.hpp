@@ -30,7 +30,7 @@ inline constexpr uint32_t kTickUs = 1000;
 namespace detail {
 // One byte of a signal: the bits of `raw` that land in data[Byte], with every
 // shift and mask a constant (can::put_bits() walks the field a bit at a time,
-// 64-bit shifts included: ~20 instructions a bit on the Cortex-M3).
+// a 64-bit shift included: 24 instructions a bit on the Cortex-M3).
 template <uint8_t Start, uint8_t Length, uint8_t Byte>
 inline void put_byte(uint8_t* data, uint64_t raw) {
   constexpr int kShift = int{Byte} * 8 - int{Start};  // field bit at the byte's bit 0
