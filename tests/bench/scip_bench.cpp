@@ -5,7 +5,8 @@
 //   valgrind --tool=callgrind --toggle-collect=scip_bench_decode_one_scan
 //            ugv_bench --benchmark_filter=ScipDecode --benchmark_min_time=0.01
 //   callgrind_annotate callgrind.out.<pid> | head   (total Ir / number of calls)
-// and the same with scip_bench_drain_one_scan for the path through a ring.
+// and the same with scip_bench_drain_one_scan for the paths through a ring
+// (byte by byte with set_inbox(), a line at a time with set_ring()).
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -106,5 +107,25 @@ void BM_ScipDecodeMd682FromRing(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * reply.size()));
 }
 BENCHMARK(BM_ScipDecodeMd682FromRing);
+
+// The gps_lrf node's path: set_ring(), a line's bytes copied, not evaluated.
+void BM_ScipDecodeMd682FromRingLineAtATime(benchmark::State& state) {
+  const std::string reply = full_md_reply();
+  static ugv::rt::Ring<uint8_t, 4096> ring;
+  static ugv::scip::ScipParser parser;
+  parser.set_ring(&ring, 4096);
+  const uint32_t before = parser.counters().scans;
+  uint32_t tick = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (char c : reply) ring.push(static_cast<uint8_t>(c));
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(scip_bench_drain_one_scan(parser, ++tick));
+  }
+  const uint32_t scans = parser.counters().scans - before;
+  if (scans != state.iterations() || parser.counters().errors() != 0) state.SkipWithError("scan not decoded");
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * reply.size()));
+}
+BENCHMARK(BM_ScipDecodeMd682FromRingLineAtATime);
 
 }  // namespace
