@@ -44,8 +44,8 @@ NodeBeat beat{&can_tx, can::id::gps_lrf_heartbeat, can::id::gps_lrf_status, "gps
 // instruction a cycle: `ugv pil thesis-obstacle-1`, the whole mission) plus
 // 50 %, rounded up to 10 µs: gps_uart 3 850 instructions (154 µs), scan_tx
 // 1 500 (60 µs), can_tx 500 (20 µs), lrf_uart 3 900 (156 µs), heartbeat 600
-// (24 µs, with the status frame). The slots of one tick add up to 640 µs at most (600 in
-// the odd ticks, where lrf_uart runs, 40 more in every 100th).
+// (24 µs, with the status frame). The slots of one tick add up to 640 µs at
+// most (600 in the odd ticks, where lrf_uart runs, 40 more in every 100th).
 //                      slot     period  phase  budget_us  machines
 constexpr rt::SlotDecl kSlots[] = {
     {"gps_uart",      1,      0,     240,  {&gps}},
@@ -167,10 +167,11 @@ void reclaim_ranges(void*) { scan_sender.pack_now(); }
 // A complete scan from the parser (via the driver), its ranges already in
 // g_scan: the header completes the CAN scan, which is lent to the sender. It
 // packs the ranges as it queues their frames (a few per release, not all 682
-// inside the parser's release): at 750000 baud the next reply begins ~70 ms
-// after this one's end, while a scan takes ~40 ms on the bus, so reclaim finds
-// nothing left to pack; at 115200 replies follow each other at once and the
-// rest is packed at the next reply's status line.
+// inside the parser's release): at 750000 baud the next reply begins ~71 ms
+// after this one's end, while a scan takes ~51 ms on the bus (thesis-obstacle-1,
+// scan_begin to scan_end), so reclaim finds nothing left to pack; at 115200
+// replies follow each other at once and the rest is packed at the next reply's
+// status line.
 void on_scan(void*, const scip::Scan& scan) {
   const uint8_t cluster = scan.echo.cluster == 0 ? 1 : scan.echo.cluster;  // SCIP: 0 means 1
   const uint16_t count = can::range_count(scan.echo.first_step, scan.echo.last_step, cluster);
