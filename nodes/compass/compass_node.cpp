@@ -23,11 +23,15 @@ nmea::NmeaParser parser{nmea::Config{}, "compass_nmea"};
 can::CanTx can_tx{g_queue, can::CanPort{nullptr, &forward}, "compass_can_tx"};
 NodeBeat beat{&can_tx, can::id::compass_heartbeat, can::id::compass_status, "compass_beat"};
 
+// Budgets: the worst release measured on the target (Cortex-M3 at 25 MHz, one
+// instruction a cycle: `ugv pil thesis-obstacle-1`, the whole mission) plus
+// 50 %, rounded up to 10 µs: uart 1 200 instructions (48 µs), can_tx 300
+// (12 µs), heartbeat 525 (21 µs, with the status frame).
 //                      slot     period  phase  budget_us  machines
 constexpr rt::SlotDecl kSlots[] = {
-    {"uart",          1,      0,     200,  {&parser}},
-    {"can_tx",        1,      0,      50,  {&can_tx}},
-    {"heartbeat",   100,      5,      50,  {&beat}},
+    {"uart",          1,      0,      80,  {&parser}},
+    {"can_tx",        1,      0,      20,  {&can_tx}},
+    {"heartbeat",   100,      5,      40,  {&beat}},
 };
 static_assert(rt::valid_schedule(kSlots));
 
@@ -60,7 +64,9 @@ void on_sentence(void*, const nmea::Event& event) {
     return;  // a GPS sentence on the compass line: not ours to send
   }
   // 0.01° steps in [0, 36000): 359.996° rounds to 360.00, which is sent as 0.00.
-  int64_t raw = can::detail::round_to_int(heading * 100.0) % 36000;
+  // The heading lies in [0, 360]: 32 bits hold the steps (a 64-bit remainder is
+  // a library call on the Cortex-M3).
+  int32_t raw = static_cast<int32_t>(can::detail::round_to_int(heading * 100.0)) % 36000;
   if (raw < 0) raw += 36000;
   can::CanFrame f;
   f.id = can::id::compass_heading;
