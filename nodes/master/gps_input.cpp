@@ -41,6 +41,12 @@ void GpsInput::on_frame(const can::CanFrame& f) {
   }
 }
 
+void GpsInput::prepare() {
+  if (config_.origin_given && !frame_.has_origin()) {
+    given_origin_ = frame_.set_origin(config_.origin_lat_deg, config_.origin_lon_deg);
+  }
+}
+
 void GpsInput::complete(uint8_t quality) {
   if (time_unpaired_) return;  // counted when the position was dropped
   if (quality == 0 || !time_has_position_) {
@@ -52,21 +58,27 @@ void GpsInput::complete(uint8_t quality) {
     return;
   }
   const auto q = static_cast<dead_reckoning::FixQuality>(quality);
-  if (!frame_.has_origin()) {
+  if (!origin_taken_) {
     const bool origin_quality = (config_.origin_qualities & quality_bit(q)) != 0;
     if (!config_.origin_given && !origin_quality) {
       ++counters_.before_origin;
       return;
     }
     // Once: the origin's projection and the frame's expansion about it (nine
-    // projections, ~500 000 instructions on the Cortex-M3); every fix after it
-    // costs a few thousand (LocalFrame::to_nf_near).
-    const geo::GeoStatus s = config_.origin_given ? frame_.set_origin(config_.origin_lat_deg, config_.origin_lon_deg)
-                                                  : frame_.set_origin(fix_lat_deg_, fix_lon_deg_);
+    // projections, ~500 000 instructions on the Cortex-M3; prepare() does a
+    // given origin's at boot); every fix after it costs a few thousand
+    // (LocalFrame::to_nf_near).
+    geo::GeoStatus s = given_origin_;
+    if (!config_.origin_given) {
+      s = frame_.set_origin(fix_lat_deg_, fix_lon_deg_);
+    } else if (!frame_.has_origin()) {
+      s = frame_.set_origin(config_.origin_lat_deg, config_.origin_lon_deg);
+    }
     if (s != geo::GeoStatus::Ok) {
       ++counters_.bad_position;
       return;
     }
+    origin_taken_ = true;
     origin_now_ = true;
   }
   Eigen::Vector2d p;

@@ -79,6 +79,12 @@ class GpsInput final : public rt::PolledMachine<GpsInput, GpsInputState> {
 
   void connect(rt::RateTransition<dead_reckoning::GpsFix>* fixes_out) { out_ = fixes_out; }
 
+  // Projects a given origin and takes the frame's expansion about it (nine map
+  // projections: ~500 000 instructions on the Cortex-M3, 20 ms), for the node
+  // to run once at boot outside its slots; without it the first fix's release
+  // does it. An origin taken from the first good fix is projected there.
+  void prepare();
+
   // CanRx handler for gps_position, gps_time and gps_status.
   void on_frame(const can::CanFrame& frame);
   static void handler(void* self, const can::CanFrame& frame) { static_cast<GpsInput*>(self)->on_frame(frame); }
@@ -111,6 +117,8 @@ class GpsInput final : public rt::PolledMachine<GpsInput, GpsInputState> {
   // Completed, to be written at this release.
   bool pending_ = false;
   bool origin_now_ = false;
+  bool origin_taken_ = false;  // the frame's origin is in use (given or the first good fix)
+  geo::GeoStatus given_origin_ = geo::GeoStatus::NoOrigin;  // prepare()'s projection
   uint32_t fix_local_us_ = 0;
   dead_reckoning::GpsFix fix_{};
   dead_reckoning::GpsFix last_{};

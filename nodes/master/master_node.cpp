@@ -32,6 +32,7 @@ Board g_board{};
 bool g_use_prefed = false;  // the only part of the Config needed after start()
 uint32_t g_tick = 0;  // the tick being run: the can_rx handlers write with it
 bool g_encoders_fresh = false;  // the board's last read_encoders
+bool g_prepared = false;        // run_tick has done the boot work
 
 Storage<rt::Ring<can::CanFrame, kCanRxRing>> g_rx_storage;
 rt::Ring<can::CanFrame, kCanRxRing>& g_rx = g_rx_storage.object;
@@ -72,15 +73,22 @@ Telemetry telemetry_m{"telemetry"};
 
 // ── the schedule ──────────────────────────────────────────────────────────────
 enum Slot : uint8_t { kCanRxSlot, kCanTxSlot, kDrSlot, kControlSlot, kNavSlot, kBeatSlot, kTelemetrySlot };
+// Budgets: the worst release measured on the target over the whole of
+// thesis-obstacle-1 (`ugv pil`, instructions at 25 MHz) plus 50 %, rounded up
+// to 10 us: can_rx 7 575, can_tx 450, dead_reckoning 14 525, control 7 800,
+// nav 478 475, heartbeat 600, telemetry 111 800 instructions. A slow slot's
+// release (nav, telemetry) spans several base ticks: the cooperative scheduler
+// runs the fast slots of those ticks late (slips), the CAN ring holding their
+// frames meanwhile.
 //                      slot         period  phase  budget_us  machines
 constexpr rt::SlotDecl kSlots[] = {
-    {"can_rx",            1,      0,     300,  {&can_rx_m, &compass_mon, &gps_lrf_mon, &gps_in, &scan_rx}},
-    {"can_tx",            1,      0,      50,  {&can_tx}},
-    {"dead_reckoning",   10,      1,     500,  {&encoder_step, &dead_reck, &aiding, &pose_step, &recorder}},
-    {"control",          20,      3,     300,  {&tank, &pwm_m, &control_step}},
-    {"nav",             100,      5,   50000,  {&mapper_m, &wps, &vt, &follower_m, &nav_step}},
-    {"heartbeat",       100,      7,      50,  {&beat}},
-    {"telemetry",      1000,      9,    1000,  {&telemetry_m}},
+    {"can_rx",            1,      0,     460,  {&can_rx_m, &compass_mon, &gps_lrf_mon, &gps_in, &scan_rx}},
+    {"can_tx",            1,      0,      30,  {&can_tx}},
+    {"dead_reckoning",   10,      1,     880,  {&encoder_step, &dead_reck, &aiding, &pose_step, &recorder}},
+    {"control",          20,      3,     470,  {&tank, &pwm_m, &control_step}},
+    {"nav",             100,      5,   28710,  {&mapper_m, &wps, &vt, &follower_m, &nav_step}},
+    {"heartbeat",       100,      7,      40,  {&beat}},
+    {"telemetry",      1000,      9,    6710,  {&telemetry_m}},
 };
 static_assert(rt::valid_schedule(kSlots));
 rt::Scheduler<7> g_scheduler{kSlots};
@@ -283,6 +291,7 @@ void start(uint32_t first_tick, can::CanPort port, const Board& board, const Con
   g_tick = first_tick;
   g_scan_seq = 0;
   g_encoders_fresh = false;
+  g_prepared = false;
   g_in = InputCounters{};
   new (&g_rx) rt::Ring<can::CanFrame, kCanRxRing>();
 
@@ -369,6 +378,12 @@ void start(uint32_t first_tick, can::CanPort port, const Board& board, const Con
 
 void run_tick(uint32_t tick, uint32_t now_tick) {
   g_tick = tick;
+  // Before the first tick's slots, outside them: the work a node does once
+  // when it boots (not at start(), whose caller's stack holds the Config).
+  if (!g_prepared) {
+    g_prepared = true;
+    gps_in.prepare();
+  }
   g_scheduler.run_tick(tick, now_tick);
 }
 

@@ -25,13 +25,15 @@ namespace ph = ugv::pose_history;
 
 namespace {
 
-// Per-scan budgets in instructions (25 MHz: 25 000 instructions a millisecond).
-// The nav slot maps one scan per 100 ms release: at 10 scans a second 100 000
-// instructions a scan are 4 % of the core.
-constexpr uint32_t kTransformBudget = 120000;
-constexpr uint32_t kClustersBudget = 200000;
-constexpr uint32_t kTracksBudget = 30000;
-constexpr uint32_t kPtemBudget = 120000;
+// Per-scan budgets in instructions (25 MHz: 25 000 instructions a millisecond;
+// at 10 scans a second 100 000 instructions a scan are 4 % of the core): the
+// worst measured on this scene plus 50 %, as the slot budgets. Measured: the
+// transform 73 200, clusters 152 040 (segmentation 32 640 of them), tracks
+// 24 560, the PTEM 112 560 (three Gaussians solved afresh).
+constexpr uint32_t kTransformBudget = 110000;
+constexpr uint32_t kClustersBudget = 230000;
+constexpr uint32_t kTracksBudget = 37000;
+constexpr uint32_t kPtemBudget = 170000;
 
 struct TimerRegs {
   volatile uint32_t ctrl, value, reload, intstatus;
@@ -157,7 +159,7 @@ int main() {
 
   Stage stages[] = {{"transform", kTransformBudget},
                     {"clusters", kClustersBudget},
-                    {"(segments)", kClustersBudget},
+                    {"(segments)", kClustersBudget},  // part of clusters, shown alone
                     {"tracks", kTracksBudget},
                     {"ptem", kPtemBudget}};
   const mapper::TransformConfig transform{};
