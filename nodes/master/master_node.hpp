@@ -60,10 +60,10 @@ inline constexpr uint16_t kCanRxBudget = 16;
 // Telemetry sends 4 + one per track + one per slot frames at once.
 inline constexpr uint16_t kCanQueue = 48;
 inline constexpr uint8_t kMaxPrefed = 8;
-// 1.28 s at 100 Hz: over twice the oldest a scan can be when it is mapped (100 ms
-// sweep, ~40 ms on the bus, up to 100 ms to the nav release, 3 releases waiting
+// 1.00 s at 100 Hz: over twice the oldest a scan can be when it is mapped (100 ms
+// sweep, ~50 ms on the bus, up to 100 ms to the nav release, 3 releases waiting
 // for the pose).
-inline constexpr uint16_t kPoseHistory = 128;
+inline constexpr uint16_t kPoseHistory = 100;
 
 // An obstacle given to the PTEM in advance (thesis §7.5.1) instead of mapped.
 struct PrefedObstacle {
