@@ -2,23 +2,13 @@
 
 #include <cmath>
 
+#include "machines/guidance/types.hpp"
+
 namespace ugv::dead_reckoning {
 
-double wrap_pi(double angle_rad) {
-  // Within a turn of the range one step is exact to a rounding (and cheap on a
-  // processor without FPU); beyond, remainder() gives [−π, π] exactly (no drift
-  // from repeated ±2π); −π becomes π.
-  if (angle_rad > kPi) {
-    if (angle_rad <= 3.0 * kPi) return angle_rad - 2.0 * kPi;
-  } else if (angle_rad <= -kPi) {
-    if (angle_rad > -3.0 * kPi) return angle_rad + 2.0 * kPi;
-  } else {
-    return angle_rad;  // NaN too
-  }
-  double a = std::remainder(angle_rad, 2.0 * kPi);
-  if (a <= -kPi) a += 2.0 * kPi;
-  return a;
-}
+// The same wrap as guidance's: (−π, π], a step within a turn, remainder()
+// beyond (exact, no drift from repeated ±2π).
+double wrap_pi(double angle_rad) { return guidance::wrap_pi(angle_rad); }
 
 namespace {
 // sin(h)/h: the chord of an arc of length d that turns by 2h is d·sin(h)/h.
