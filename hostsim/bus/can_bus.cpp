@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "machines/can/bit_length.hpp"
+#include "hostsim/bus/frame_bits.hpp"
 #include "machines/can/message_map.hpp"
 
 namespace ugv::hostsim::bus {
@@ -140,7 +140,7 @@ bool CanBus::start_next(int64_t limit_ns) {
     if (winner == nullptr || n->fifo.front().frame.id < winner->fifo.front().frame.id) winner = n.get();
   }
   const can::CanFrame& f = winner->fifo.front().frame;
-  const uint16_t bits = can::bus_bits(f);
+  const uint16_t bits = bus_bits(f);
   const int64_t end_ns = arbitration_ns + duration_ns(bits);
   on_wire_ = OnWire{winner->index, arbitration_ns, end_ns, bits};
   add_busy(arbitration_ns, end_ns);
@@ -162,7 +162,9 @@ void CanBus::finish_on_wire() {
   ++frames_;
   ++sender.stats.frames_sent;
   sender.stats.bits_sent += bits;
-  IdStats& s = id_stats_[sent.frame.id];
+  IdStats*& slot = id_slot_[sent.frame.id & can::kMaxStandardId];
+  if (slot == nullptr) slot = &id_stats_[sent.frame.id];
+  IdStats& s = *slot;
   if (s.frames == 0) {
     s.id = sent.frame.id;
     s.sender = w.node;

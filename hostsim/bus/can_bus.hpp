@@ -42,6 +42,7 @@
 // Statistics: frames and bits per id and per node, latency per id (loaded into a
 // mailbox → end of frame), bus load overall and per fixed window. Busy time counts
 // the elapsed part of a frame that is still on the wire.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -158,7 +159,7 @@ class CanBus {
     int node;
     int64_t start_ns;
     int64_t end_ns;
-    uint16_t bits;  // counted once: stuffing makes it the costliest step of a frame
+    uint16_t bits;  // counted once, when the frame starts (hostsim/bus/frame_bits.hpp)
   };
 
   static bool port_try_send(void* context, const can::CanFrame& frame);
@@ -182,6 +183,7 @@ class CanBus {
   int64_t busy_committed_ns_ = 0;         // whole frames started so far, including any on the wire
   std::vector<int64_t> window_busy_ns_;  // the same, split over the load windows
   std::map<uint16_t, IdStats> id_stats_;
+  std::array<IdStats*, can::kMaxStandardId + 1> id_slot_{};  // into id_stats_ (map nodes stay put)
 };
 
 }  // namespace ugv::hostsim::bus

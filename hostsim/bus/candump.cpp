@@ -134,34 +134,71 @@ bool skipped(std::string_view line) {
 CandumpError::CandumpError(size_t line_no, const std::string& problem)
     : std::runtime_error("candump line " + std::to_string(line_no) + ": " + problem), line_no_(line_no) {}
 
-std::string format_candump_line(int64_t t_ns, std::string_view channel, const can::CanFrame& frame,
-                                int64_t epoch_offset_ns) {
-  if (!can::valid(frame)) throw std::invalid_argument("candump: frame is not a valid CAN 2.0A data frame");
+namespace {
+
+void check_channel(std::string_view channel) {
   if (channel.empty()) throw std::invalid_argument("candump: empty interface name");
   for (char c : channel) {
     if (is_blank(c) || c == '\n' || c == '\r') {
       throw std::invalid_argument("candump: interface name " + quoted(channel) + " holds white space");
     }
   }
+}
+
+// The longest line: "(" 10 digits "." 6 digits ") " channel " " 3 digits "#" 16 digits.
+constexpr size_t kLineBytesBesidesChannel = 1 + 10 + 1 + 6 + 2 + 1 + 3 + 1 + 16;
+
+// Writes the line (no newline) into out, which holds kLineBytesBesidesChannel +
+// channel.size() bytes; returns its length. The frame and the channel are checked.
+size_t format_into(char* out, int64_t t_ns, std::string_view channel, const can::CanFrame& frame,
+                   int64_t epoch_offset_ns) {
+  if (!can::valid(frame)) throw std::invalid_argument("candump: frame is not a valid CAN 2.0A data frame");
   int64_t stamp_ns = 0;
   if (__builtin_add_overflow(epoch_offset_ns, t_ns, &stamp_ns) || stamp_ns < 0) {
     throw std::invalid_argument("candump: timestamp out of range (t " + std::to_string(t_ns) + " ns, offset " +
                                 std::to_string(epoch_offset_ns) + " ns)");
   }
-  const int64_t stamp_us = stamp_ns / kNsPerUs;
-  char head[48];
-  std::snprintf(head, sizeof head, "(%010lld.%06lld) ", static_cast<long long>(stamp_us / kUsPerS),
-                static_cast<long long>(stamp_us % kUsPerS));
-  std::string line = head;
-  line += channel;
-  char id[16];
-  std::snprintf(id, sizeof id, " %03X#", static_cast<unsigned>(frame.id));
-  line += id;
   static constexpr char kHex[] = "0123456789ABCDEF";
-  for (uint8_t k = 0; k < frame.dlc; ++k) {
-    line += kHex[frame.data[k] >> 4];
-    line += kHex[frame.data[k] & 0xF];
+  const auto stamp_us = static_cast<uint64_t>(stamp_ns / kNsPerUs);
+  // Seconds zero-padded to 10 digits (an int64 of nanoseconds has no more).
+  uint64_t sec = stamp_us / kUsPerS;
+  uint64_t usec = stamp_us % kUsPerS;
+  char* p = out;
+  *p++ = '(';
+  for (int i = 9; i >= 0; --i) {
+    p[i] = static_cast<char>('0' + sec % 10);
+    sec /= 10;
   }
+  p += 10;
+  *p++ = '.';
+  for (int i = 5; i >= 0; --i) {
+    p[i] = static_cast<char>('0' + usec % 10);
+    usec /= 10;
+  }
+  p += 6;
+  *p++ = ')';
+  *p++ = ' ';
+  for (char c : channel) *p++ = c;
+  *p++ = ' ';
+  *p++ = kHex[(frame.id >> 8) & 0xF];
+  *p++ = kHex[(frame.id >> 4) & 0xF];
+  *p++ = kHex[frame.id & 0xF];
+  *p++ = '#';
+  for (uint8_t k = 0; k < frame.dlc; ++k) {
+    *p++ = kHex[frame.data[k] >> 4];
+    *p++ = kHex[frame.data[k] & 0xF];
+  }
+  return static_cast<size_t>(p - out);
+}
+
+}  // namespace
+
+std::string format_candump_line(int64_t t_ns, std::string_view channel, const can::CanFrame& frame,
+                                int64_t epoch_offset_ns) {
+  if (!can::valid(frame)) throw std::invalid_argument("candump: frame is not a valid CAN 2.0A data frame");
+  check_channel(channel);
+  std::string line(kLineBytesBesidesChannel + channel.size(), '\0');
+  line.resize(format_into(line.data(), t_ns, channel, frame, epoch_offset_ns));
   return line;
 }
 
@@ -190,16 +227,29 @@ CandumpWriter::CandumpWriter(std::ostream& out, std::string channel, int64_t epo
     : out_(&out), where_("stream"), channel_(std::move(channel)), epoch_offset_ns_(epoch_offset_ns) {}
 
 CandumpWriter::CandumpWriter(const std::string& path, std::string channel, int64_t epoch_offset_ns)
-    : file_(path, std::ios::out | std::ios::trunc),
+    : file_buffer_(new char[kFileBufferBytes]),
       out_(&file_),
       where_(path),
       channel_(std::move(channel)),
       epoch_offset_ns_(epoch_offset_ns) {
+  // A run writes some 70 kB a simulated second: fewer, larger writes.
+  file_.rdbuf()->pubsetbuf(file_buffer_.get(), kFileBufferBytes);
+  file_.open(path, std::ios::out | std::ios::trunc);
   if (!file_.is_open()) throw std::runtime_error(open_error("writing", path));
 }
 
 void CandumpWriter::write(int64_t t_ns, const can::CanFrame& frame) {
-  *out_ << format_candump_line(t_ns, channel_, frame, epoch_offset_ns_) << '\n';
+  if (!channel_checked_) {
+    if (!can::valid(frame)) throw std::invalid_argument("candump: frame is not a valid CAN 2.0A data frame");
+    check_channel(channel_);
+    channel_checked_ = true;
+  }
+  if (line_.size() < kLineBytesBesidesChannel + channel_.size() + 1) {
+    line_.resize(kLineBytesBesidesChannel + channel_.size() + 1);
+  }
+  const size_t n = format_into(line_.data(), t_ns, channel_, frame, epoch_offset_ns_);
+  line_[n] = '\n';
+  out_->write(line_.data(), static_cast<std::streamsize>(n + 1));
   if (!*out_) throw std::runtime_error("candump: writing to " + where_ + " failed");
   ++lines_;
 }

@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -78,12 +79,16 @@ class CandumpWriter {
   uint64_t lines_written() const { return lines_; }
 
  private:
+  static constexpr size_t kFileBufferBytes = 64 * 1024;
+  std::unique_ptr<char[]> file_buffer_;  // the file's stream buffer; outlives file_
   std::ofstream file_;
   std::ostream* out_;
   std::string where_;  // the path, or "stream", for error messages
   std::string channel_;
   int64_t epoch_offset_ns_;
   uint64_t lines_ = 0;
+  bool channel_checked_ = false;
+  std::string line_;  // one formatted line
 };
 
 class CandumpReader {

@@ -1,0 +1,122 @@
+#include "hostsim/bus/frame_bits.hpp"
+
+#include <array>
+
+#include "machines/can/bit_length.hpp"
+
+namespace ugv::hostsim::bus {
+namespace {
+
+// Stuffing state after SOF: bit 2 the last bit, bits 0..1 its run length − 1.
+constexpr uint8_t stuff_step(uint8_t state, bool bit, uint16_t& stuff) {
+  bool last = (state >> 2) != 0;
+  unsigned run = (state & 3u) + 1;
+  if (bit == last) {
+    ++run;
+  } else {
+    last = bit;
+    run = 1;
+  }
+  if (run == 5) {
+    ++stuff;
+    last = !bit;
+    run = 1;
+  }
+  return static_cast<uint8_t>((last ? 4u : 0u) | (run - 1));
+}
+
+// Per state and group of `width` bits (MSB first): the next state (bits 0..2)
+// and the stuff bits (bits 3..).
+template <unsigned width>
+constexpr std::array<uint8_t, (8u << width)> make_stuffing() {
+  std::array<uint8_t, (8u << width)> t{};
+  for (unsigned s = 0; s < 8; ++s) {
+    for (unsigned b = 0; b < (1u << width); ++b) {
+      uint16_t stuff = 0;
+      uint8_t state = static_cast<uint8_t>(s);
+      for (int i = static_cast<int>(width) - 1; i >= 0; --i) state = stuff_step(state, ((b >> i) & 1u) != 0, stuff);
+      t[(s << width) | b] = static_cast<uint8_t>(state | (stuff << 3));
+    }
+  }
+  return t;
+}
+
+constexpr std::array<uint16_t, 256> make_crc15() {
+  std::array<uint16_t, 256> t{};
+  for (unsigned x = 0; x < 256; ++x) {
+    uint16_t crc = static_cast<uint16_t>(x << 7);
+    for (int i = 0; i < 8; ++i) crc = can::crc15_step(crc, false);
+    t[x] = crc;
+  }
+  return t;
+}
+
+// Per id: the CRC register (bits 0..14), the stuffing state (bits 16..18) and
+// the stuff bits (bits 20..) after SOF, id, RTR, IDE and r0.
+constexpr std::array<uint32_t, 2048> make_heads() {
+  std::array<uint32_t, 2048> t{};
+  for (unsigned id = 0; id < 2048; ++id) {
+    uint16_t crc = can::crc15_step(0, false);  // SOF
+    uint16_t stuff = 0;
+    uint8_t state = 0;  // SOF: a run of one dominant bit
+    for (int i = 13; i >= 0; --i) {  // the id, then RTR, IDE, r0 (dominant)
+      const bool bit = i >= 3 && ((id >> (i - 3)) & 1u) != 0;
+      crc = can::crc15_step(crc, bit);
+      state = stuff_step(state, bit, stuff);
+    }
+    t[id] = crc | (static_cast<uint32_t>(state) << 16) | (static_cast<uint32_t>(stuff) << 20);
+  }
+  return t;
+}
+
+constexpr auto kHeads = make_heads();
+
+// The same after the 4 DLC bits as well, per id and DLC field (id · 16 + DLC).
+constexpr std::array<uint32_t, 2048 * 16> make_headers() {
+  std::array<uint32_t, 2048 * 16> t{};
+  for (unsigned id = 0; id < 2048; ++id) {
+    for (unsigned dlc = 0; dlc < 16; ++dlc) {
+      const uint32_t head = kHeads[id];
+      uint16_t crc = static_cast<uint16_t>(head & 0x7FFFu);
+      uint8_t state = static_cast<uint8_t>((head >> 16) & 7u);
+      uint16_t stuff = static_cast<uint16_t>(head >> 20);
+      for (int i = 3; i >= 0; --i) {
+        const bool bit = ((dlc >> i) & 1u) != 0;
+        crc = can::crc15_step(crc, bit);
+        state = stuff_step(state, bit, stuff);
+      }
+      t[id * 16 + dlc] = crc | (static_cast<uint32_t>(state) << 16) | (static_cast<uint32_t>(stuff) << 20);
+    }
+  }
+  return t;
+}
+
+constexpr auto kHeaders = make_headers();
+constexpr auto kStuff8 = make_stuffing<8>();
+constexpr auto kStuff7 = make_stuffing<7>();
+constexpr auto kCrc15 = make_crc15();
+
+}  // namespace
+
+uint16_t bus_bits(const can::CanFrame& f) {
+  const unsigned n = f.dlc > can::kMaxDlc ? can::kMaxDlc : f.dlc;
+  const unsigned dlc_field = f.dlc > 15 ? 15 : f.dlc;
+  const uint32_t head = kHeaders[(f.id & can::kMaxStandardId) * 16u + dlc_field];
+  unsigned crc = head & 0x7FFFu;
+  unsigned state = (head >> 16) & 7u;
+  unsigned stuff = head >> 20;
+  for (unsigned i = 0; i < n; ++i) {
+    const uint8_t b = f.data[i];
+    crc = ((crc << 8) & 0x7FFFu) ^ kCrc15[((crc >> 7) ^ b) & 0xFFu];
+    const uint8_t s = kStuff8[(state << 8) | b];
+    state = s & 7u;
+    stuff += s >> 3;
+  }
+  // The CRC sequence is stuffed too: its top 8 bits, then the other 7.
+  const uint8_t s8 = kStuff8[(state << 8) | (crc >> 7)];
+  const uint8_t s7 = kStuff7[((s8 & 7u) << 7) | (crc & 0x7Fu)];
+  stuff += (s8 >> 3) + (s7 >> 3);
+  return static_cast<uint16_t>(can::unstuffed_frame_bits(static_cast<uint8_t>(n)) + stuff + can::kIntermissionBits);
+}
+
+}  // namespace ugv::hostsim::bus
