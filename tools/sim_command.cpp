@@ -8,6 +8,7 @@
 #include <optional>
 #include <cstdlib>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -245,6 +246,12 @@ int run(const std::vector<std::string>& args) {
   }
   ugv::hostsim::sim::SimResult result;
   try {
+    // can.log is written as the run goes, not kept in memory.
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec) throw std::runtime_error("cannot create " + out_dir + ": " + ec.message());
+    options.can_log_file = (std::filesystem::path(out_dir) / "can.log").string();
+    options.keep_can_log = false;
     result = ugv::hostsim::sim::run(scenario, options);
     if (printed) std::fprintf(stderr, "\n");
     ugv::hostsim::sim::write_outputs(result, scenario, out_dir);

@@ -53,6 +53,10 @@ int64_t Compass::epoch_time_ns(uint64_t k) const {
 }
 
 void Compass::poll(int64_t t_ns, std::vector<uint8_t>& out) {
+  if (t_ns < next_send_ns_) {  // most ticks: no sample is due
+    uart_.deliver(t_ns, out);
+    return;
+  }
   const int64_t latency_ns = std::llround(p_.latency_s * 1e9);
   while (epoch_time_ns(epoch_) + latency_ns <= t_ns) {
     const int64_t t_sample = epoch_time_ns(epoch_);
@@ -63,6 +67,7 @@ void Compass::poll(int64_t t_ns, std::vector<uint8_t>& out) {
     uart_.send(compass_sentence(p_, s.pose.heading_rad * 180.0 / std::numbers::pi, error_deg), t_sample + latency_ns);
     ++epoch_;
   }
+  next_send_ns_ = epoch_time_ns(epoch_) + latency_ns;
   uart_.deliver(t_ns, out);
 }
 

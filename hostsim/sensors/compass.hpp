@@ -60,6 +60,7 @@ class Compass final : public SerialDevice {
   world::GaussMarkov wander_;
   UartTx uart_;
   uint64_t epoch_ = 0;  // next epoch to send
+  int64_t next_send_ns_ = INT64_MIN;  // when it is sent; INT64_MIN: not worked out yet
 };
 
 }  // namespace ugv::hostsim::sensors

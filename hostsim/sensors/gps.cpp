@@ -112,6 +112,10 @@ std::string Gps::format_epoch(int64_t t_ns, const LatLon& ll, GpsSolution q, dou
 }
 
 void Gps::poll(int64_t t_ns, std::vector<uint8_t>& out) {
+  if (t_ns < next_send_ns_) {  // most ticks: no epoch is due
+    uart_.deliver(t_ns, out);
+    return;
+  }
   const int64_t latency_ns = std::llround(p_.latency_s * 1e9);
   while (epoch_time_ns(epoch_) + latency_ns <= t_ns) {
     const int64_t te = epoch_time_ns(epoch_);
@@ -131,6 +135,7 @@ void Gps::poll(int64_t t_ns, std::vector<uint8_t>& out) {
     uart_.send(format_epoch(te, ll, solution_, speed, course_deg), te + latency_ns);
     ++epoch_;
   }
+  next_send_ns_ = epoch_time_ns(epoch_) + latency_ns;
   uart_.deliver(t_ns, out);
 }
 

@@ -98,6 +98,7 @@ class Gps final : public SerialDevice {
   world::GaussMarkov north_, east_;
   UartTx uart_;
   uint64_t epoch_ = 0;
+  int64_t next_send_ns_ = INT64_MIN;  // when epoch_ is sent; INT64_MIN: not worked out yet
   GpsSolution solution_;
   int64_t last_violation_ns_ = 0;
   double recover_s_ = 0.0;

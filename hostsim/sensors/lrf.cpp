@@ -98,6 +98,11 @@ void Urg04lx::poll(int64_t t_ns, std::vector<uint8_t>& out, std::vector<uint32_t
   uart_.deliver(t_ns, out, &bauds);
 }
 
+uint64_t Urg04lx::poll_at(int64_t t_ns, uint32_t receiver_baud, std::vector<uint8_t>& out) {
+  advance_to(t_ns);
+  return uart_.deliver_at(t_ns, receiver_baud, out);
+}
+
 void Urg04lx::advance_to(int64_t t_ns) {
   const int64_t latency_ns = latency_ns_;
   const int64_t fault_ns = fault_ns_;
@@ -140,14 +145,9 @@ void Urg04lx::measure_until(int64_t t_ns) {
 uint32_t Urg04lx::measure(int step, int64_t t_ns) {
   if (step < kFirstStep || step > kLastStep || t_ns < 0) return kCodeNotMeasurable;
   const world::VehicleState s = world_.state_at(t_ns);
-  // The world bearing θ + α as a rotation of the step's fixed (cos α, sin α):
-  // one sine and cosine per step instead of three.
-  if (s.pose.heading_rad != cached_heading_rad_) {
-    cached_heading_rad_ = s.pose.heading_rad;
-    cached_cos_ = std::cos(cached_heading_rad_);
-    cached_sin_ = std::sin(cached_heading_rad_);
-  }
-  const double ch = cached_cos_, sh = cached_sin_;
+  // The world bearing θ + α as a rotation of the step's fixed (cos α, sin α).
+  double ch, sh;
+  heading_trig(s.pose.heading_rad, ch, sh);
   const auto i = static_cast<size_t>(step);
   const world::Vector2d dir{ch * cos_alpha_[i] - sh * sin_alpha_[i], sh * cos_alpha_[i] + ch * sin_alpha_[i]};
   const world::Vector2d origin{s.pose.x_m + p_.mount_forward_m * ch, s.pose.y_m + p_.mount_forward_m * sh};
@@ -162,6 +162,36 @@ uint32_t Urg04lx::measure(int step, int64_t t_ns) {
   const long mm = std::lround((r + noise_.normal(0.0, p_.range_sigma_m)) * 1000.0);
   if (mm < std::lround(p_.min_range_m * 1000.0) || mm < 20) return kCodeNotMeasurable;
   return static_cast<uint32_t>(mm);
+}
+
+void Urg04lx::heading_trig(double heading_rad, double& c, double& s) {
+  // Headings are in [0, 2π): the difference to the anchor, the short way round.
+  double d = heading_rad - anchor_heading_rad_;
+  if (d > std::numbers::pi) {
+    d -= 2.0 * std::numbers::pi;
+  } else if (d <= -std::numbers::pi) {
+    d += 2.0 * std::numbers::pi;
+  }
+  if (d == 0.0) {
+    c = anchor_cos_;
+    s = anchor_sin_;
+    return;
+  }
+  if (!(std::abs(d) < kAnchorSpanRad)) {
+    anchor_heading_rad_ = heading_rad;
+    anchor_cos_ = std::cos(heading_rad);
+    anchor_sin_ = std::sin(heading_rad);
+    c = anchor_cos_;
+    s = anchor_sin_;
+    return;
+  }
+  // sin d and 1 − cos d by their series (|d| < 0.01: the next terms are below
+  // 1e-22), then the rotation as a small correction of the anchor's pair.
+  const double d2 = d * d;
+  const double sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+  const double one_minus_cos_d = d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+  c = anchor_cos_ - (anchor_cos_ * one_minus_cos_d + anchor_sin_ * sin_d);
+  s = anchor_sin_ - (anchor_sin_ * one_minus_cos_d - anchor_cos_ * sin_d);
 }
 
 void Urg04lx::end_revolution() {
@@ -181,9 +211,12 @@ void Urg04lx::end_revolution() {
     const int start = to_int(std::string_view(line).substr(2, 4));
     const int end = to_int(std::string_view(line).substr(6, 4));
     const int cluster = std::max(1, to_int(std::string_view(line).substr(10, 2)));
-    send(scip::reply_head(line, "00") + timestamp_line(rev_start_ns(*last_rev_)) +
-             scip::data_block(encode_range(last_, start, end, cluster, three)) + "\n",
-         t);
+    reply_.clear();
+    reply_ += scip::reply_head(line, "00");
+    reply_ += timestamp_line(rev_start_ns(*last_rev_));
+    append_range_block(reply_, last_, start, end, cluster, three);
+    reply_ += '\n';
+    send(reply_, t);
   }
 }
 
@@ -201,9 +234,12 @@ void Urg04lx::send_scan(int64_t t_ns) {
   std::snprintf(nn, sizeof nn, "%02d", remaining);
   const std::string echo = st.echo_head + nn + st.tag;
   // The current revolution holds the requested steps: they were measured by now.
-  send(scip::reply_head(echo, "99") + timestamp_line(rev_start_ns(st.next_rev)) +
-           scip::data_block(encode_range(cur_, st.start, st.end, st.cluster, st.three_chars)) + "\n",
-       t_ns);
+  reply_.clear();
+  reply_ += scip::reply_head(echo, "99");
+  reply_ += timestamp_line(rev_start_ns(st.next_rev));
+  append_range_block(reply_, cur_, st.start, st.end, st.cluster, st.three_chars);
+  reply_ += '\n';
+  send(reply_, t_ns);
   if (st.total != 0 && st.sent >= st.total) {
     stream_.reset();
     laser_on_ = false;  // the sensor switches its laser off after the last scan
@@ -212,11 +248,11 @@ void Urg04lx::send_scan(int64_t t_ns) {
   st.next_rev += st.interval + 1;
 }
 
-std::string Urg04lx::encode_range(const std::array<uint32_t, kMaxStep + 1>& values, int start, int end, int cluster,
-                                  bool three_chars) const {
-  std::string out;
+void Urg04lx::append_range_block(std::string& out, const std::array<uint32_t, kMaxStep + 1>& values, int start,
+                                 int end, int cluster, bool three_chars) {
   const int chars = three_chars ? 3 : 2;
   const uint32_t cap = three_chars ? (1u << 18) - 1 : (1u << 12) - 1;
+  encoded_.clear();
   for (int s = start; s <= end; s += cluster) {
     // A cluster reports its smallest range, errors excluded; all errors: the first code.
     uint32_t best = 0;
@@ -229,9 +265,10 @@ std::string Urg04lx::encode_range(const std::array<uint32_t, kMaxStep + 1>& valu
       }
     }
     if (!have_range) best = values[static_cast<size_t>(s)];
-    out += scip::encode(std::min(best, cap), chars);
+    const uint32_t v = std::min(best, cap);
+    for (int i = chars - 1; i >= 0; --i) encoded_ += static_cast<char>(((v >> (6 * i)) & 0x3F) + 0x30);
   }
-  return out;
+  scip::append_data_block(out, encoded_);
 }
 
 std::string Urg04lx::timestamp_line(int64_t t_ns) const {
@@ -244,14 +281,17 @@ std::string Urg04lx::info_line(const std::string& text) {
   return text + ';' + scip::sum(text) + '\n';
 }
 
-void Urg04lx::send(std::string text, int64_t t_ns) {
+void Urg04lx::send(std::string_view text, int64_t t_ns) {
   if (p_.fault.mode == LrfFault::Mode::Garble && t_ns >= fault_ns_) {
-    for (char& c : text) {
+    garbled_.assign(text);
+    for (char& c : garbled_) {
       if (fault_rng_.chance(p_.fault.garble_probability)) {
         c = static_cast<char>(static_cast<uint8_t>(c) ^ (1u << (fault_rng_.next_u64() % 8)));
         ++bytes_garbled_;
       }
     }
+    uart_.send(garbled_, t_ns);
+    return;
   }
   uart_.send(text, t_ns);
 }
@@ -369,9 +409,12 @@ void Urg04lx::execute(const std::string& line, int64_t t_ns) {
       // The latest revolution measured entirely with the laser on; if there is
       // none yet, the reply waits for the one in progress.
       if (last_rev_ && last_laser_all_on_) {
-        send(scip::reply_head(line, "00") + timestamp_line(rev_start_ns(*last_rev_)) +
-                 scip::data_block(encode_range(last_, start, end, cluster, cmd[1] == 'D')) + "\n",
-             t_ns);
+        reply_.clear();
+    reply_ += scip::reply_head(line, "00");
+    reply_ += timestamp_line(rev_start_ns(*last_rev_));
+        append_range_block(reply_, last_, start, end, cluster, cmd[1] == 'D');
+        reply_ += '\n';
+        send(reply_, t_ns);
       } else {
         pending_gd_.push_back(line);
       }

@@ -85,6 +85,9 @@ class Urg04lx final : public SerialDevice {
   // The same, with the rate each byte went out at (SS and RS change it after
   // their reply), for a line model whose receiver may be at another rate.
   void poll(int64_t t_ns, std::vector<uint8_t>& out, std::vector<uint32_t>& bauds);
+  // The same, as a receiver set to receiver_baud takes the bytes: those sent
+  // at another rate are framing errors, returned and not appended.
+  uint64_t poll_at(int64_t t_ns, uint32_t receiver_baud, std::vector<uint8_t>& out);
   uint32_t baud() const override { return uart_.baud(); }
 
   // α of a step (body frame, positive right).
@@ -125,10 +128,11 @@ class Urg04lx final : public SerialDevice {
   void end_revolution();
   void send_scan(int64_t t_ns);
   void execute(const std::string& line, int64_t t_ns);
-  void send(std::string text, int64_t t_ns);
+  void send(std::string_view text, int64_t t_ns);
   std::string timestamp_line(int64_t t_ns) const;
-  std::string encode_range(const std::array<uint32_t, kMaxStep + 1>& values, int start, int end, int cluster,
-                           bool three_chars) const;
+  // The data block of a range reply (encoded ranges in lines with their sums).
+  void append_range_block(std::string& out, const std::array<uint32_t, kMaxStep + 1>& values, int start, int end,
+                          int cluster, bool three_chars);
   static std::string info_line(const std::string& text);
 
   LrfParams p_;
@@ -150,7 +154,13 @@ class Urg04lx final : public SerialDevice {
   int next_step_ = 0;  // next step of cur_rev_ to measure
   bool cur_laser_all_on_ = true;
   std::array<double, kMaxStep + 1> cos_alpha_{}, sin_alpha_{};
-  double cached_heading_rad_ = 0.0, cached_cos_ = 1.0, cached_sin_ = 0.0;  // driving straight, θ repeats
+  // cos θ and sin θ of each step's heading: exact at an anchor heading, and
+  // within kAnchorSpanRad of it a rotation by the difference (whose sine and
+  // cosine are short series), so that most steps need no sine or cosine call.
+  // The result is the library's to within about an ulp.
+  void heading_trig(double heading_rad, double& c, double& s);
+  static constexpr double kAnchorSpanRad = 0.01;
+  double anchor_heading_rad_ = 0.0, anchor_cos_ = 1.0, anchor_sin_ = 0.0;
   int64_t phase_ns_, latency_ns_, fault_ns_;
   std::array<uint32_t, kMaxStep + 1> cur_{};
   std::array<uint32_t, kMaxStep + 1> last_{};
@@ -158,6 +168,7 @@ class Urg04lx final : public SerialDevice {
   bool last_laser_all_on_ = false;
 
   uint64_t scans_sent_ = 0, scans_skipped_ = 0, bytes_garbled_ = 0;
+  std::string encoded_, reply_, garbled_;  // reused between replies
 };
 
 }  // namespace ugv::hostsim::sensors

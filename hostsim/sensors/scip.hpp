@@ -22,11 +22,14 @@ inline constexpr size_t kBlockChars = 64;  // data characters per line before it
 char sum(std::string_view line);
 // value must fit in 6 · chars bits (std::invalid_argument otherwise).
 std::string encode(uint32_t value, int chars);
+// The same, appended to out.
+void append_encoded(std::string& out, uint32_t value, int chars);
 // "<text><sum>\n"
 std::string line(std::string_view text);
 // Splits encoded data into lines of 64 characters (the last may be shorter),
 // each followed by its sum and LF. Empty data gives no lines.
 std::string data_block(std::string_view encoded);
+void append_data_block(std::string& out, std::string_view encoded);
 // "<echo>\n<status><sum>\n" — the head of every SCIP 2.0 reply. Replies that
 // carry nothing more end with one more LF (the empty line).
 std::string reply_head(std::string_view echo, std::string_view status);

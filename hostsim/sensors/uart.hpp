@@ -9,6 +9,7 @@
 // Times are integer nanoseconds. Within a run of back-to-back bytes the k-th
 // byte ends at run_start + ceil(k · bits · 1e9 / baud), computed from the run's
 // start rather than accumulated, so no rounding builds up over hours.
+#include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <string_view>
@@ -27,6 +28,11 @@ class UartTx {
   // `bauds`, the rate each went out at: a receiver at another rate cannot
   // read it, and the rate changes between bytes of one delivery after SS).
   void deliver(int64_t t_ns, std::vector<uint8_t>& out, std::vector<uint32_t>* bauds = nullptr);
+  // The same bytes as a receiver set to `receiver_baud` takes them (as
+  // take_at_baud() does with deliver()'s rates): those sent at another rate
+  // are framing errors, counted in the result and not appended.
+  template <class Out>
+  uint64_t deliver_at(int64_t t_ns, uint32_t receiver_baud, Out& out);
   // Drops what has not started by t_ns (a device that stops mid-stream); the
   // byte on the wire at t_ns still completes.
   void cut(int64_t t_ns);
@@ -37,27 +43,83 @@ class UartTx {
   // When the last queued byte will have left the line.
   int64_t idle_at_ns() const { return line_free_ns_; }
   bool idle(int64_t t_ns) const { return t_ns >= line_free_ns_; }
-  size_t pending() const { return queue_.size(); }
+  size_t pending() const { return bytes_.size() - head_; }
   uint64_t bytes_sent() const { return bytes_sent_; }
   // Nanoseconds one byte occupies the line (rounded up).
   int64_t byte_time_ns() const;
 
  private:
-  struct Byte {
-    uint8_t value;
+  // Bytes sent back to back at one rate from start_ns: the k-th (from 0) ends
+  // at start_ns + ceil((k + 1) · bits · 1e9 / baud). Only the counts are kept;
+  // the bytes themselves are in bytes_, in order.
+  struct Run {
+    int64_t start_ns;
     uint32_t baud;
-    int64_t done_ns;
+    uint64_t queued;     // bytes of the run sent so far
+    uint64_t delivered;  // of which delivered (the rest are in bytes_)
   };
-  int64_t end_of(uint64_t index_in_run) const;
+  static constexpr int64_t kNever = INT64_MAX;
+  int64_t end_of(const Run& r, uint64_t index_in_run) const;
+  // Bytes of the run ended by t_ns (queued or not).
+  uint64_t ended_by(const Run& r, int64_t t_ns) const;
+  // Hands the bytes ended by t_ns to emit(first, count, baud), in order.
+  template <class Emit>
+  void take_ended(int64_t t_ns, Emit&& emit);
+  void find_next_end();
 
   uint32_t baud_;
   uint32_t bits_;
-  std::deque<Byte> queue_;
+  uint64_t bit_ns_;  // bits per byte · 1e9: a byte's time is bit_ns_ / baud
+  std::deque<Run> runs_;  // back: the run bytes are added to while run_count_ > 0
+  std::vector<uint8_t> bytes_;  // undelivered bytes from head_ on
+  size_t head_ = 0;
+  int64_t next_end_ns_ = kNever;  // when the oldest undelivered byte ends
   int64_t run_start_ns_ = 0;
-  uint64_t run_count_ = 0;
+  uint64_t run_count_ = 0;  // bytes in the current run; 0: the next byte starts one
   int64_t line_free_ns_ = 0;
   uint64_t bytes_sent_ = 0;
 };
+
+template <class Emit>
+void UartTx::take_ended(int64_t t_ns, Emit&& emit) {
+  if (t_ns < next_end_ns_) return;  // most ticks: nothing has ended
+  while (!runs_.empty()) {
+    Run& r = runs_.front();
+    if (r.delivered < r.queued) {
+      const uint64_t ended = ended_by(r, t_ns);
+      if (ended <= r.delivered) break;
+      const uint64_t n = (ended < r.queued ? ended : r.queued) - r.delivered;
+      emit(bytes_.data() + head_, static_cast<size_t>(n), r.baud);
+      head_ += static_cast<size_t>(n);
+      r.delivered += n;
+      bytes_sent_ += n;
+      if (r.delivered < r.queued) break;
+    }
+    if (runs_.size() == 1) break;  // the current run may still grow
+    runs_.pop_front();
+  }
+  if (head_ == bytes_.size()) {
+    bytes_.clear();
+    head_ = 0;
+  } else if (head_ >= 4096 && head_ * 2 >= bytes_.size()) {
+    bytes_.erase(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(head_));
+    head_ = 0;
+  }
+  find_next_end();
+}
+
+template <class Out>
+uint64_t UartTx::deliver_at(int64_t t_ns, uint32_t receiver_baud, Out& out) {
+  uint64_t errors = 0;
+  take_ended(t_ns, [&](const uint8_t* first, size_t n, uint32_t baud) {
+    if (baud != receiver_baud) {
+      errors += n;
+      return;
+    }
+    out.insert(out.end(), first, first + n);
+  });
+  return errors;
+}
 
 // What a receiver set to `baud` takes of bytes delivered with their senders'
 // rates: a byte sent at another rate is a framing error, not data. Appends the

@@ -196,12 +196,17 @@ void write_outputs(const SimResult& r, const scenario::Scenario& s, const std::f
     f << summary_json(r).dump(2) << '\n';
     if (!f) throw std::runtime_error("cannot write " + (dir / "summary.json").string());
   }
-  {
-    std::ofstream f = open(dir / "can.log");
-    bus::CandumpWriter w(f, "can0");
+  if (!r.can_log_file.empty()) {
+    // Written during the run; a copy if that was elsewhere.
+    const std::filesystem::path target = dir / "can.log";
+    if (!std::filesystem::equivalent(r.can_log_file, target, ec)) {
+      std::filesystem::copy_file(r.can_log_file, target, std::filesystem::copy_options::overwrite_existing, ec);
+      if (ec) throw std::runtime_error("cannot write " + target.string() + ": " + ec.message());
+    }
+  } else {
+    bus::CandumpWriter w((dir / "can.log").string(), "can0");
     for (const CanLogLine& l : r.can_log) w.write(l.t_ns, l.frame);
     w.flush();
-    if (!f) throw std::runtime_error("cannot write " + (dir / "can.log").string());
   }
   {
     // Every sample of the run, for plotting or analysis elsewhere.

@@ -2,15 +2,19 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <ostream>
 #include <optional>
 #include <stdexcept>
 
 #include "boards/host/host_board.hpp"
 #include "boards/sim/lockstep.hpp"
 #include "hostsim/bus/can_bus.hpp"
+#include "hostsim/bus/candump.hpp"
 #include "hostsim/report/contour.hpp"
 #include "hostsim/scenario/scenario_world.hpp"
 #include "hostsim/sensors/uart.hpp"
+#include "hostsim/sim/background_file.hpp"
 #include "hostsim/sim/master_config.hpp"
 #include "hostsim/sim/node_set.hpp"
 #include "machines/can/message_map.hpp"
@@ -68,6 +72,13 @@ struct DrivePlant {
   uint64_t pwm_frames = 0;
 };
 constexpr int64_t kPwmTimeoutNs = 100'000'000;
+
+struct CanLogFile {
+  explicit CanLogFile(const std::string& path) : file(path) {}
+  BackgroundFile file;
+  std::ostream stream{&file};
+  bus::CandumpWriter writer{stream, "can0"};
+};
 
 void write_pwm(const pwm::PwmDuty& d) {
   world::PwmDuties w;
@@ -166,8 +177,17 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
       ++drive_plant.pwm_frames;
     });
   }
-  if (options.keep_can_log) {
-    can_bus.set_observer([&result](const bus::Delivered& d) { result.can_log.push_back({d.end_ns, d.frame}); });
+  // can.log goes to its file as the frames end, written by a thread of its own.
+  std::unique_ptr<CanLogFile> can_log_file;
+  if (!options.can_log_file.empty()) {
+    can_log_file = std::make_unique<CanLogFile>(options.can_log_file);
+    result.can_log_file = options.can_log_file;
+  }
+  if (options.keep_can_log || can_log_file) {
+    can_bus.set_observer([&result, &options, &can_log_file](const bus::Delivered& d) {
+      if (options.keep_can_log) result.can_log.push_back({d.end_ns, d.frame});
+      if (can_log_file) can_log_file->writer.write(d.end_ns, d.frame);
+    });
   }
 
   // One tick log per node: the runtime traces into whichever is installed.
@@ -198,9 +218,8 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
   const uint64_t limit_ticks = static_cast<uint64_t>(std::llround(s.time_limit_s * 1000.0));
   const uint64_t sample_every = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(options.sample_period_s * 1000.0)));
   std::vector<uint8_t> bytes;
-  std::vector<uint32_t> bauds;
   std::vector<uint8_t> lrf_bytes;
-  std::string cmd;
+  std::string cmd, got;
   uint64_t lrf_lost = 0, gps_lost = 0, compass_lost = 0;
   int last_index = 0;
   bool done = false;
@@ -216,11 +235,8 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     bytes.clear();
     w.gps.poll(t, bytes);
     gps_lost += nodes.gps_rx(bytes);
-    bytes.clear();
-    bauds.clear();
-    w.lrf.poll(t, bytes, bauds);
     lrf_bytes.clear();
-    g_loop.lrf_framing_errors += sensors::take_at_baud(bytes, bauds, g_loop.lrf_uart_baud, lrf_bytes);
+    g_loop.lrf_framing_errors += w.lrf.poll_at(t, g_loop.lrf_uart_baud, lrf_bytes);
     lrf_lost += nodes.lrf_rx(lrf_bytes);
     // 2. the bus
     nodes.bus_tick(k);
@@ -232,11 +248,8 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     {
       // The node's commands leave at its UART's rate.
       if (!cmd.empty()) lrf_command_line.send(cmd, t);
-      bytes.clear();
-      bauds.clear();
-      lrf_command_line.deliver(t + kTickNs, bytes, &bauds);
-      std::string got;
-      g_loop.command_framing_errors += sensors::take_at_baud(bytes, bauds, w.lrf.baud(), got);
+      got.clear();
+      g_loop.command_framing_errors += lrf_command_line.deliver_at(t + kTickNs, w.lrf.baud(), got);
       if (!got.empty()) w.lrf.receive(got, t + kTickNs);
     }
     // 4. the world
@@ -318,6 +331,10 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     if (options.progress && k % 1000 == 999) options.progress((k + 1) * 1e-3, s.time_limit_s);
   }
   const uint64_t ticks_run = k;
+  if (can_log_file) {
+    can_log_file->writer.flush();
+    can_log_file->file.close();
+  }
   const auto wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   result.mission_time_s = ticks_run * 1e-3;

@@ -42,7 +42,10 @@ struct SimOptions {
   std::optional<double> time_limit_s;    // overrides the scenario's
   double sample_period_s = 0.05;         // trajectory and time-series samples
   bool keep_laser_hits = true;
-  bool keep_can_log = true;              // every frame on the wire, for can.log
+  bool keep_can_log = true;              // every frame on the wire, in SimResult::can_log
+  // When set, every frame on the wire is also written to this file (candump
+  // format) as it ends, instead of being formatted from can_log afterwards.
+  std::string can_log_file;
   bool keep_contours = true;             // restricted areas of the final map, for the plot
   // The bench's wiring instead of the tank's: encoder counts and duties travel
   // as drive frames (plant_encoders every 10 ms, plant_pwm) on the bus between
@@ -128,6 +131,7 @@ struct SimResult {
   std::vector<std::pair<float, float>> laser_hits;  // NF, as the master placed them
   std::vector<std::vector<std::pair<double, double>>> restricted_contours;
   std::vector<CanLogLine> can_log;
+  std::string can_log_file;  // where the frames were written during the run, if anywhere
   std::vector<std::pair<std::string, std::vector<uint8_t>>> ticklogs;  // per node, serialised
   std::string final_guidance;  // the follower's state at the end
   std::string master_status, compass_status, gps_lrf_status;

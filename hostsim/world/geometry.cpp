@@ -89,8 +89,11 @@ std::vector<Vector2d> footprint_corners(const Pose& pose, const Footprint& f) {
 }
 
 double footprint_circle_clearance_m(const Pose& pose, const Footprint& f, const Circle& c) {
+  return footprint_circle_clearance_m(pose, std::cos(pose.heading_rad), std::sin(pose.heading_rad), f, c);
+}
+
+double footprint_circle_clearance_m(const Pose& pose, double co, double si, const Footprint& f, const Circle& c) {
   const Vector2d d = c.centre_m - pose.position();
-  const double co = std::cos(pose.heading_rad), si = std::sin(pose.heading_rad);
   const double bx = co * d.x() + si * d.y();
   const double by = -si * d.x() + co * d.y();
   const double ex = std::abs(bx) - 0.5 * f.length_m;
@@ -133,8 +136,14 @@ std::optional<double> Obstacles::cast_m(const Vector2d& origin, const Vector2d& 
 }
 
 double Obstacles::clearance_m(const Pose& pose, const Footprint& f) const {
+  return clearance_m(pose, std::cos(pose.heading_rad), std::sin(pose.heading_rad), f);
+}
+
+double Obstacles::clearance_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const {
   double best = std::numeric_limits<double>::infinity();
-  for (const Circle& c : cylinders) best = std::min(best, footprint_circle_clearance_m(pose, f, c));
+  for (const Circle& c : cylinders) {
+    best = std::min(best, footprint_circle_clearance_m(pose, cos_heading, sin_heading, f, c));
+  }
   for (const Segment& w : walls) best = std::min(best, footprint_segment_clearance_m(pose, f, w));
   return best;
 }

@@ -4,6 +4,8 @@
 // (segments); rays are cast exactly against them, and the vehicle's footprint
 // is an oriented rectangle checked against both.
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -53,10 +55,27 @@ double point_footprint_distance_m(const Vector2d& p, const Pose& pose, const Foo
 // points right, so "left" is y = -width/2).
 std::vector<Vector2d> footprint_corners(const Pose& pose, const Footprint& f);
 
+// cos and sin of the last angle asked for, evaluated again only when the angle
+// changes: exactly what std::cos and std::sin give.
+struct TrigCache {
+  double arg = std::numeric_limits<double>::quiet_NaN();
+  double cos = 1.0, sin = 0.0;
+  void at(double angle_rad) {
+    if (angle_rad != arg) {
+      arg = angle_rad;
+      cos = std::cos(angle_rad);
+      sin = std::sin(angle_rad);
+    }
+  }
+};
+
 // Clearance between the footprint and an obstacle: the gap between the
 // outlines, negative when the circle's boundary is inside the rectangle by that
 // much (its centre's distance minus the radius).
 double footprint_circle_clearance_m(const Pose& pose, const Footprint& f, const Circle& c);
+// The same with cos and sin of the pose's heading given.
+double footprint_circle_clearance_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f,
+                                    const Circle& c);
 // Gap between the footprint and a segment; 0 when they touch or cross.
 double footprint_segment_clearance_m(const Pose& pose, const Footprint& f, const Segment& s);
 
@@ -73,6 +92,8 @@ struct Obstacles {
   std::optional<double> cast_m(const Vector2d& origin, const Vector2d& dir, double max_range_m) const;
   // Smallest clearance of the footprint to any obstacle; +inf when there are none.
   double clearance_m(const Pose& pose, const Footprint& f) const;
+  // The same with cos and sin of the pose's heading given.
+  double clearance_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const;
 };
 
 // Wraps an angle into (-π, π].

@@ -106,8 +106,11 @@ void Tank::step(double dt_s) {
     pose_.y_m += v * dt_s * std::sin(th_mid);
   } else {
     const double radius = v / w;
-    pose_.x_m += radius * (std::sin(th0 + dth) - std::sin(th0));
-    pose_.y_m -= radius * (std::cos(th0 + dth) - std::cos(th0));
+    trig_.at(th0);
+    const double sin0 = trig_.sin, cos0 = trig_.cos;
+    trig_.at(th0 + dth);
+    pose_.x_m += radius * (trig_.sin - sin0);
+    pose_.y_m -= radius * (trig_.cos - cos0);
   }
   pose_.heading_rad = wrap_two_pi(th0 + dth);
 }

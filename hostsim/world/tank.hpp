@@ -89,6 +89,12 @@ class Tank {
   void step(double dt_s);
 
   const Pose& pose() const { return pose_; }
+  // std::cos and std::sin of pose().heading_rad (mostly left over from step()).
+  void heading_trig(double& cos_heading, double& sin_heading) const {
+    trig_.at(pose_.heading_rad);
+    cos_heading = trig_.cos;
+    sin_heading = trig_.sin;
+  }
   // Means over the last step.
   double speed_mps() const { return speed_mps_; }
   double yaw_rate_radps() const { return yaw_rate_radps_; }
@@ -123,6 +129,8 @@ class Tank {
   double speed_mps_ = 0.0, yaw_rate_radps_ = 0.0;
   double v_left_mps_ = 0.0, v_right_mps_ = 0.0;
   double lag_dt_s_ = -1.0, lag_decay_ = 0.0, lag_mean_weight_ = 0.0;  // for the last step length
+  // The end heading of an arc is the next step's start: its sine and cosine are kept.
+  mutable TrigCache trig_;
 };
 
 }  // namespace ugv::hostsim::world

@@ -25,7 +25,9 @@ void World::step() {
   tank_.step(static_cast<double>(tick_ns_) / kNsPerS);
   ++ticks_;
   history_[ticks_ % history_.size()] = current_state();
-  clearance_m_ = obstacles_.clearance_m(tank_.pose(), tank_.footprint());
+  double cos_heading, sin_heading;
+  tank_.heading_trig(cos_heading, sin_heading);
+  clearance_m_ = obstacles_.clearance_m(tank_.pose(), cos_heading, sin_heading, tank_.footprint());
   min_clearance_m_ = std::min(min_clearance_m_, clearance_m_);
   if (clearance_m_ <= 0.0 && !first_collision_ns_) first_collision_ns_ = time_ns();
 }
