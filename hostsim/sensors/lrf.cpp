@@ -43,6 +43,7 @@ std::string check_tag(std::string_view tag) {
 Urg04lx::Urg04lx(const LrfParams& p, const world::WorldView& world, world::Rng noise, world::Rng fault)
     : p_(p),
       world_(world),
+      world_fast_(dynamic_cast<const world::World*>(&world)),
       noise_(noise),
       fault_rng_(fault),
       uart_(p.baud),
@@ -144,14 +145,15 @@ void Urg04lx::measure_until(int64_t t_ns) {
 
 uint32_t Urg04lx::measure(int step, int64_t t_ns) {
   if (step < kFirstStep || step > kLastStep || t_ns < 0) return kCodeNotMeasurable;
-  const world::VehicleState s = world_.state_at(t_ns);
+  const world::VehicleState s = world_fast_ != nullptr ? world_fast_->state_at(t_ns) : world_.state_at(t_ns);
   // The world bearing θ + α as a rotation of the step's fixed (cos α, sin α).
   double ch, sh;
   heading_trig(s.pose.heading_rad, ch, sh);
   const auto i = static_cast<size_t>(step);
   const world::Vector2d dir{ch * cos_alpha_[i] - sh * sin_alpha_[i], sh * cos_alpha_[i] + ch * sin_alpha_[i]};
   const world::Vector2d origin{s.pose.x_m + p_.mount_forward_m * ch, s.pose.y_m + p_.mount_forward_m * sh};
-  const std::optional<double> hit = world_.cast_m(origin, dir, p_.max_range_m);
+  const std::optional<double> hit =
+      world_fast_ != nullptr ? world_fast_->cast_m(origin, dir, p_.max_range_m) : world_.cast_m(origin, dir, p_.max_range_m);
   if (!hit) return kCodeNoReturn;
   const double r = *hit;
   if (r < p_.min_range_m) return kCodeNotMeasurable;
@@ -188,8 +190,9 @@ void Urg04lx::heading_trig(double heading_rad, double& c, double& s) {
   // sin d and 1 − cos d by their series (|d| < 0.01: the next terms are below
   // 1e-22), then the rotation as a small correction of the anchor's pair.
   const double d2 = d * d;
-  const double sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-  const double one_minus_cos_d = d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+  const double sin_d = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+  const double one_minus_cos_d =
+      d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
   c = anchor_cos_ - (anchor_cos_ * one_minus_cos_d + anchor_sin_ * sin_d);
   s = anchor_sin_ - (anchor_sin_ * one_minus_cos_d - anchor_cos_ * sin_d);
 }

@@ -137,6 +137,7 @@ class Urg04lx final : public SerialDevice {
 
   LrfParams p_;
   const world::WorldView& world_;
+  const world::World* world_fast_;  // the same, when it is the simulation's world (calls without a vtable)
   world::Rng noise_;
   world::Rng fault_rng_;
   UartTx uart_;

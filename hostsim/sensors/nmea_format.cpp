@@ -1,7 +1,6 @@
 #include "hostsim/sensors/nmea_format.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 namespace ugv::hostsim::sensors::nmea {
@@ -39,6 +38,18 @@ int64_t pow10i(int n) {
   return p;
 }
 
+// v in decimal, zero-padded to at least `digits` digits (printf's %0*llu).
+void append_digits(std::string& out, uint64_t v, int digits) {
+  char buf[24];
+  int n = 0;
+  do {
+    buf[n++] = static_cast<char>('0' + v % 10);
+    v /= 10;
+  } while (v != 0);
+  while (n < digits && n < static_cast<int>(sizeof buf)) buf[n++] = '0';
+  while (n > 0) out += buf[--n];
+}
+
 std::string degrees_minutes(double deg_abs, int degree_digits, int minute_decimals) {
   if (minute_decimals < 0 || minute_decimals > 10) throw std::invalid_argument("nmea: minute decimals must be 0..10");
   const int64_t scale = pow10i(minute_decimals);
@@ -46,16 +57,16 @@ std::string degrees_minutes(double deg_abs, int degree_digits, int minute_decima
   const int64_t per_degree = 60 * scale;
   const int64_t whole_deg = units / per_degree;
   const int64_t minute_units = units % per_degree;
-  char buf[96];
+  std::string out;
+  append_digits(out, static_cast<uint64_t>(whole_deg), degree_digits);
   if (minute_decimals == 0) {
-    std::snprintf(buf, sizeof buf, "%0*lld%02lld", degree_digits, static_cast<long long>(whole_deg),
-                  static_cast<long long>(minute_units));
+    append_digits(out, static_cast<uint64_t>(minute_units), 2);
   } else {
-    std::snprintf(buf, sizeof buf, "%0*lld%02lld.%0*lld", degree_digits, static_cast<long long>(whole_deg),
-                  static_cast<long long>(minute_units / scale), minute_decimals,
-                  static_cast<long long>(minute_units % scale));
+    append_digits(out, static_cast<uint64_t>(minute_units / scale), 2);
+    out += '.';
+    append_digits(out, static_cast<uint64_t>(minute_units % scale), minute_decimals);
   }
-  return buf;
+  return out;
 }
 
 }  // namespace
@@ -89,14 +100,16 @@ std::string fixed(double value, int decimals) {
   const auto units = static_cast<int64_t>(std::llround(value * static_cast<double>(scale)));
   const bool negative = units < 0;
   const int64_t a = negative ? -units : units;
-  char buf[96];
+  std::string out;
+  if (negative) out += '-';
   if (decimals == 0) {
-    std::snprintf(buf, sizeof buf, "%s%lld", negative ? "-" : "", static_cast<long long>(a));
+    append_digits(out, static_cast<uint64_t>(a), 1);
   } else {
-    std::snprintf(buf, sizeof buf, "%s%lld.%0*lld", negative ? "-" : "", static_cast<long long>(a / scale), decimals,
-                  static_cast<long long>(a % scale));
+    append_digits(out, static_cast<uint64_t>(a / scale), 1);
+    out += '.';
+    append_digits(out, static_cast<uint64_t>(a % scale), decimals);
   }
-  return buf;
+  return out;
 }
 
 std::string latitude_field(double lat_deg, int minute_decimals) {
@@ -159,25 +172,26 @@ std::string utc_time_field(int64_t unix_ms, int time_decimals) {
   // Truncated, as receivers print the epoch's time (a 10 Hz epoch is exact anyway).
   const int64_t h = ms_of_day / 3'600'000, mi = ms_of_day / 60'000 % 60, sec = ms_of_day / 1000 % 60;
   const int64_t frac = ms_of_day % 1000 / pow10i(3 - time_decimals);
-  char buf[64];
-  if (time_decimals == 0) {
-    std::snprintf(buf, sizeof buf, "%02lld%02lld%02lld", static_cast<long long>(h), static_cast<long long>(mi),
-                  static_cast<long long>(sec));
-  } else {
-    std::snprintf(buf, sizeof buf, "%02lld%02lld%02lld.%0*lld", static_cast<long long>(h),
-                  static_cast<long long>(mi), static_cast<long long>(sec), time_decimals,
-                  static_cast<long long>(frac));
+  std::string out;
+  append_digits(out, static_cast<uint64_t>(h), 2);
+  append_digits(out, static_cast<uint64_t>(mi), 2);
+  append_digits(out, static_cast<uint64_t>(sec), 2);
+  if (time_decimals != 0) {
+    out += '.';
+    append_digits(out, static_cast<uint64_t>(frac), time_decimals);
   }
-  return buf;
+  return out;
 }
 
 std::string utc_date_field(int64_t unix_ms) {
   int64_t y;
   unsigned m, d;
   civil_from_days(floor_div(unix_ms, 86'400'000), y, m, d);
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%02u%02u%02lld", d, m, static_cast<long long>(((y % 100) + 100) % 100));
-  return buf;
+  std::string out;
+  append_digits(out, d, 2);
+  append_digits(out, m, 2);
+  append_digits(out, static_cast<uint64_t>(((y % 100) + 100) % 100), 2);
+  return out;
 }
 
 }  // namespace ugv::hostsim::sensors::nmea

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
-#include <ostream>
 #include <optional>
 #include <stdexcept>
 
@@ -14,7 +13,7 @@
 #include "hostsim/report/contour.hpp"
 #include "hostsim/scenario/scenario_world.hpp"
 #include "hostsim/sensors/uart.hpp"
-#include "hostsim/sim/background_file.hpp"
+#include "hostsim/sim/can_log_file.hpp"
 #include "hostsim/sim/master_config.hpp"
 #include "hostsim/sim/node_set.hpp"
 #include "machines/can/message_map.hpp"
@@ -73,12 +72,6 @@ struct DrivePlant {
 };
 constexpr int64_t kPwmTimeoutNs = 100'000'000;
 
-struct CanLogFile {
-  explicit CanLogFile(const std::string& path) : file(path) {}
-  BackgroundFile file;
-  std::ostream stream{&file};
-  bus::CandumpWriter writer{stream, "can0"};
-};
 
 void write_pwm(const pwm::PwmDuty& d) {
   world::PwmDuties w;
@@ -177,7 +170,8 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
       ++drive_plant.pwm_frames;
     });
   }
-  // can.log goes to its file as the frames end, written by a thread of its own.
+  // can.log goes to its file as the frames end, formatted and written by a
+  // thread of its own.
   std::unique_ptr<CanLogFile> can_log_file;
   if (!options.can_log_file.empty()) {
     can_log_file = std::make_unique<CanLogFile>(options.can_log_file);
@@ -186,7 +180,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
   if (options.keep_can_log || can_log_file) {
     can_bus.set_observer([&result, &options, &can_log_file](const bus::Delivered& d) {
       if (options.keep_can_log) result.can_log.push_back({d.end_ns, d.frame});
-      if (can_log_file) can_log_file->writer.write(d.end_ns, d.frame);
+      if (can_log_file) can_log_file->add(d.end_ns, d.frame);
     });
   }
 
@@ -331,10 +325,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     if (options.progress && k % 1000 == 999) options.progress((k + 1) * 1e-3, s.time_limit_s);
   }
   const uint64_t ticks_run = k;
-  if (can_log_file) {
-    can_log_file->writer.flush();
-    can_log_file->file.close();
-  }
+  if (can_log_file) can_log_file->close();
   const auto wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   result.mission_time_s = ticks_run * 1e-3;

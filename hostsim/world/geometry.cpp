@@ -32,21 +32,6 @@ Vector2d Pose::to_world(const Vector2d& body_m) const {
   return {x_m + c * body_m.x() - s * body_m.y(), y_m + s * body_m.x() + c * body_m.y()};
 }
 
-std::optional<double> ray_circle_m(const Vector2d& origin, const Vector2d& dir, const Circle& c) {
-  // |o + t d - c|² = r² with |d| = 1: t² + 2 b t + k = 0.
-  const Vector2d oc = origin - c.centre_m;
-  const double b = oc.dot(dir);
-  const double k = oc.squaredNorm() - c.radius_m * c.radius_m;
-  const double disc = b * b - k;
-  if (disc < 0.0) return std::nullopt;
-  const double root = std::sqrt(disc);
-  if (k > 0.0) {  // outside: both roots share a sign, positive only when heading towards it
-    if (b >= 0.0) return std::nullopt;
-    return k / (-b + root);  // = -b - root, without its cancellation on a grazing ray
-  }
-  return -b + root;  // inside or on the boundary: the exit
-}
-
 std::optional<double> ray_segment_m(const Vector2d& origin, const Vector2d& dir, const Segment& s) {
   const Vector2d e = s.b_m - s.a_m;
   const Vector2d w = s.a_m - origin;

@@ -43,7 +43,20 @@ struct Footprint {
 
 // Distance along a ray (origin, unit direction) to where it first meets the
 // circle's boundary, or nothing. From inside the circle, the exit point.
-std::optional<double> ray_circle_m(const Vector2d& origin, const Vector2d& dir, const Circle& c);
+inline std::optional<double> ray_circle_m(const Vector2d& origin, const Vector2d& dir, const Circle& c) {
+  // |o + t d - c|² = r² with |d| = 1: t² + 2 b t + k = 0.
+  const Vector2d oc = origin - c.centre_m;
+  const double b = oc.dot(dir);
+  const double k = oc.squaredNorm() - c.radius_m * c.radius_m;
+  const double disc = b * b - k;
+  if (disc < 0.0) return std::nullopt;
+  const double root = std::sqrt(disc);
+  if (k > 0.0) {  // outside: both roots share a sign, positive only when heading towards it
+    if (b >= 0.0) return std::nullopt;
+    return k / (-b + root);  // = -b - root, without its cancellation on a grazing ray
+  }
+  return -b + root;  // inside or on the boundary: the exit
+}
 // Distance along the ray to the segment, or nothing (a ray along the segment's
 // own line counts as a hit at the nearer end).
 std::optional<double> ray_segment_m(const Vector2d& origin, const Vector2d& dir, const Segment& s);

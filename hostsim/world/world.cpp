@@ -32,24 +32,9 @@ void World::step() {
   if (clearance_m_ <= 0.0 && !first_collision_ns_) first_collision_ns_ = time_ns();
 }
 
-VehicleState World::state_at(int64_t t_ns) const {
-  const int64_t now = time_ns();
-  const int64_t oldest = std::max<int64_t>(0, now - static_cast<int64_t>(history_.size() - 2) * tick_ns_);
-  if (t_ns > now || t_ns < oldest) {
-    throw std::out_of_range("world: state asked for t = " + std::to_string(t_ns) + " ns, outside the history " +
-                            std::to_string(oldest) + ".." + std::to_string(now) + " ns");
-  }
-  const auto k0 = static_cast<uint64_t>(t_ns / tick_ns_);
-  const int64_t rem = t_ns - static_cast<int64_t>(k0) * tick_ns_;
-  if (rem == 0) return history(k0);
-  const VehicleState& a = history(k0);
-  const VehicleState& b = history(k0 + 1);
-  const double f = static_cast<double>(rem) / static_cast<double>(tick_ns_);
-  VehicleState s = b;  // speeds: the mean over the tick containing t
-  s.pose.x_m = a.pose.x_m + f * (b.pose.x_m - a.pose.x_m);
-  s.pose.y_m = a.pose.y_m + f * (b.pose.y_m - a.pose.y_m);
-  s.pose.heading_rad = wrap_two_pi(a.pose.heading_rad + f * wrap_pi(b.pose.heading_rad - a.pose.heading_rad));
-  return s;
+void World::outside_history(int64_t t_ns, int64_t oldest_ns, int64_t now_ns) {
+  throw std::out_of_range("world: state asked for t = " + std::to_string(t_ns) + " ns, outside the history " +
+                          std::to_string(oldest_ns) + ".." + std::to_string(now_ns) + " ns");
 }
 
 }  // namespace ugv::hostsim::world

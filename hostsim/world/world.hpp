@@ -3,6 +3,7 @@
 // a time, with a short history of its states so that sensors can sample the
 // vehicle at their own instants (each laser step at its own time) after the
 // tick that contains them has run.
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -48,7 +49,22 @@ class World final : public WorldView {
 
   // Throws std::out_of_range for a time after time_ns() or older than the
   // history kept: a sensor asking for either is sampled wrongly.
-  VehicleState state_at(int64_t t_ns) const override;
+  VehicleState state_at(int64_t t_ns) const override {
+    const int64_t now = time_ns();
+    const int64_t oldest = std::max<int64_t>(0, now - static_cast<int64_t>(history_.size() - 2) * tick_ns_);
+    if (t_ns > now || t_ns < oldest) outside_history(t_ns, oldest, now);
+    const auto k0 = static_cast<uint64_t>(t_ns / tick_ns_);
+    const int64_t rem = t_ns - static_cast<int64_t>(k0) * tick_ns_;
+    if (rem == 0) return history(k0);
+    const VehicleState& a = history(k0);
+    const VehicleState& b = history(k0 + 1);
+    const double f = static_cast<double>(rem) / static_cast<double>(tick_ns_);
+    VehicleState s = b;  // speeds: the mean over the tick containing t
+    s.pose.x_m = a.pose.x_m + f * (b.pose.x_m - a.pose.x_m);
+    s.pose.y_m = a.pose.y_m + f * (b.pose.y_m - a.pose.y_m);
+    s.pose.heading_rad = wrap_two_pi(a.pose.heading_rad + f * wrap_pi(b.pose.heading_rad - a.pose.heading_rad));
+    return s;
+  }
   std::optional<double> cast_m(const Vector2d& origin, const Vector2d& dir, double max_range_m) const override {
     return obstacles_.cast_m(origin, dir, max_range_m);
   }
@@ -65,6 +81,7 @@ class World final : public WorldView {
 
  private:
   VehicleState current_state() const;
+  [[noreturn]] static void outside_history(int64_t t_ns, int64_t oldest_ns, int64_t now_ns);
   const VehicleState& history(uint64_t tick) const { return history_[tick % history_.size()]; }
 
   Tank tank_;

@@ -1,0 +1,93 @@
+#include "hostsim/sim/can_log_file.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace ugv::hostsim::sim {
+
+CanLogFile::CanLogFile(const std::string& path, std::string channel, size_t chunk_frames)
+    : path_(path),
+      writer_(path, std::move(channel)),
+      filling_(chunk_frames < 1 ? 1 : chunk_frames),
+      writing_(filling_.size()) {}
+
+CanLogFile::~CanLogFile() {
+  try {
+    close();
+  } catch (const std::exception&) {
+    // Whoever wanted to know called close().
+  }
+}
+
+void CanLogFile::write_loop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    cv_.wait(lock, [this] { return job_ != 0 || stop_; });
+    if (job_ == 0) break;  // stopped with nothing left
+    const size_t n = job_;
+    const bool failed = !error_.empty();
+    lock.unlock();
+    std::string error;
+    if (!failed) {
+      try {
+        for (size_t i = 0; i < n; ++i) writer_.write(writing_[i].t_ns, writing_[i].frame);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    lock.lock();
+    if (error_.empty()) error_ = std::move(error);
+    job_ = 0;
+    cv_.notify_all();
+  }
+  lock.unlock();
+  try {
+    writer_.flush();
+  } catch (const std::exception& e) {
+    lock.lock();
+    if (error_.empty()) error_ = e.what();
+  }
+}
+
+void CanLogFile::hand_over() {
+  if (filled_ == 0) return;
+  if (!thread_.joinable()) thread_ = std::thread(&CanLogFile::write_loop, this);
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return job_ == 0; });  // writing_ is free again
+    if (!error_.empty()) throw std::runtime_error("cannot write " + path_ + ": " + error_);
+    std::swap(filling_, writing_);
+    job_ = filled_;
+  }
+  cv_.notify_all();
+  filled_ = 0;
+}
+
+void CanLogFile::close() {
+  if (closed_) return;
+  closed_ = true;
+  std::string error;
+  try {
+    hand_over();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (thread_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  } else {
+    try {
+      writer_.flush();
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+  }
+  if (error.empty() && !error_.empty()) error = "cannot write " + path_ + ": " + error_;
+  if (!error.empty()) throw std::runtime_error(error);
+}
+
+}  // namespace ugv::hostsim::sim
