@@ -133,35 +133,4 @@ double Obstacles::clearance_m(const Pose& pose, double cos_heading, double sin_h
   return best;
 }
 
-// Angles here are rarely more than a turn away from the range, so a branch
-// usually does the work of fmod (which the 1 kHz pose history would feel).
-double wrap_pi(double angle_rad) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
-  double a = angle_rad;
-  if (a > std::numbers::pi && a <= 3.0 * std::numbers::pi) {
-    a -= two_pi;
-  } else if (a <= -std::numbers::pi && a > -3.0 * std::numbers::pi) {
-    a += two_pi;
-  } else if (a > std::numbers::pi || a <= -std::numbers::pi) {
-    a = std::remainder(a, two_pi);
-  }
-  if (a <= -std::numbers::pi) a += two_pi;
-  return a;
-}
-
-double wrap_two_pi(double angle_rad) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
-  double a = angle_rad;
-  if (a >= two_pi && a < 2.0 * two_pi) {
-    a -= two_pi;
-  } else if (a < 0.0 && a >= -two_pi) {
-    a += two_pi;
-  } else if (a < 0.0 || a >= two_pi) {
-    a = std::fmod(a, two_pi);
-    if (a < 0.0) a += two_pi;
-  }
-  if (a >= two_pi) a = 0.0;
-  return a;
-}
-
 }  // namespace ugv::hostsim::world

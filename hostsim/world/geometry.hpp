@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <vector>
 
@@ -109,9 +110,39 @@ struct Obstacles {
   double clearance_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const;
 };
 
+// Angles here are rarely more than a turn away from the range, so a branch
+// usually does the work of fmod (which the 1 kHz pose history would feel);
+// inline, as the laser interpolates the pose for every step.
+
 // Wraps an angle into (-π, π].
-double wrap_pi(double angle_rad);
+inline double wrap_pi(double angle_rad) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  double a = angle_rad;
+  if (a > std::numbers::pi && a <= 3.0 * std::numbers::pi) {
+    a -= two_pi;
+  } else if (a <= -std::numbers::pi && a > -3.0 * std::numbers::pi) {
+    a += two_pi;
+  } else if (a > std::numbers::pi || a <= -std::numbers::pi) {
+    a = std::remainder(a, two_pi);
+  }
+  if (a <= -std::numbers::pi) a += two_pi;
+  return a;
+}
+
 // Wraps an angle into [0, 2π).
-double wrap_two_pi(double angle_rad);
+inline double wrap_two_pi(double angle_rad) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  double a = angle_rad;
+  if (a >= two_pi && a < 2.0 * two_pi) {
+    a -= two_pi;
+  } else if (a < 0.0 && a >= -two_pi) {
+    a += two_pi;
+  } else if (a < 0.0 || a >= two_pi) {
+    a = std::fmod(a, two_pi);
+    if (a < 0.0) a += two_pi;
+  }
+  if (a >= two_pi) a = 0.0;
+  return a;
+}
 
 }  // namespace ugv::hostsim::world

@@ -53,7 +53,8 @@ class World final : public WorldView {
     const int64_t now = time_ns();
     const int64_t oldest = std::max<int64_t>(0, now - static_cast<int64_t>(history_.size() - 2) * tick_ns_);
     if (t_ns > now || t_ns < oldest) outside_history(t_ns, oldest, now);
-    const auto k0 = static_cast<uint64_t>(t_ns / tick_ns_);
+    // The 1 ms tick of every simulation: a division by a constant (a multiply).
+    const auto k0 = static_cast<uint64_t>(tick_ns_ == kNsPerMs ? t_ns / kNsPerMs : t_ns / tick_ns_);
     const int64_t rem = t_ns - static_cast<int64_t>(k0) * tick_ns_;
     if (rem == 0) return history(k0);
     const VehicleState& a = history(k0);
