@@ -1,8 +1,12 @@
 #include "hostsim/sim/simulation.hpp"
 
+#include <sys/mman.h>
+
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <memory>
+#include <new>
 #include <optional>
 #include <stdexcept>
 
@@ -58,6 +62,28 @@ dead_reckoning::EncoderCounts read_encoders() {
   c.left = g_loop.world->world.tank().encoder_left();
   c.right = g_loop.world->world.tank().encoder_right();
   return c;
+}
+
+// The nodes' tick logs, 2.4 MB that their constructors clear, once per process
+// (the nodes are single instances too). Placed in memory advised for huge
+// pages: clearing it then takes two faults of 2 MB instead of some 600 of 4 kB,
+// which cost ~12 us each on a virtual machine (7 ms, the tenth of a run).
+struct TickLogs {
+  rt::TickLog<65536> master, compass, gps_lrf;
+};
+
+TickLogs& tick_logs() {
+  static TickLogs* const logs = [] {
+    constexpr size_t kHugePage = size_t{2} << 20;
+    const size_t bytes = (sizeof(TickLogs) + kHugePage - 1) / kHugePage * kHugePage;
+    void* const map = ::mmap(nullptr, bytes + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (map == MAP_FAILED) return new TickLogs;
+    void* const at =
+        reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(map) + kHugePage - 1) & ~(kHugePage - 1));
+    ::madvise(at, bytes, MADV_HUGEPAGE);  // advice only: without huge pages, 4 kB ones
+    return new (at) TickLogs;
+  }();
+  return *logs;
 }
 
 // The plant node of drive_frames: duties from plant_pwm, a watchdog for a
@@ -185,7 +211,10 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
   }
 
   // One tick log per node: the runtime traces into whichever is installed.
-  static rt::TickLog<65536> master_log, compass_log, gps_lrf_log;
+  TickLogs& logs = tick_logs();
+  rt::TickLog<65536>& master_log = logs.master;
+  rt::TickLog<65536>& compass_log = logs.compass;
+  rt::TickLog<65536>& gps_lrf_log = logs.gps_lrf;
   master_log.clear();
   compass_log.clear();
   gps_lrf_log.clear();
