@@ -240,6 +240,8 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
 
   const uint64_t limit_ticks = static_cast<uint64_t>(std::llround(s.time_limit_s * 1000.0));
   const uint64_t sample_every = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(options.sample_period_s * 1000.0)));
+  // Room for every sample up front: growing would copy them (and fault fresh pages) as it goes.
+  result.samples.reserve(static_cast<size_t>(std::min<uint64_t>(limit_ticks / sample_every + 1, 1u << 20)));
   std::vector<uint8_t> bytes;
   std::vector<uint8_t> lrf_bytes;
   std::string cmd, got;
