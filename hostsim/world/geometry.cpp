@@ -101,25 +101,6 @@ double footprint_segment_clearance_m(const Pose& pose, const Footprint& f, const
   return best;
 }
 
-std::optional<double> Obstacles::cast_m(const Vector2d& origin, const Vector2d& dir, double max_range_m) const {
-  double best = max_range_m;
-  bool hit = false;
-  for (const Circle& c : cylinders) {
-    if (const auto t = ray_circle_m(origin, dir, c); t && *t <= best) {
-      best = *t;
-      hit = true;
-    }
-  }
-  for (const Segment& w : walls) {
-    if (const auto t = ray_segment_m(origin, dir, w); t && *t <= best) {
-      best = *t;
-      hit = true;
-    }
-  }
-  if (!hit) return std::nullopt;
-  return best;
-}
-
 double Obstacles::clearance_m(const Pose& pose, const Footprint& f) const {
   return clearance_m(pose, std::cos(pose.heading_rad), std::sin(pose.heading_rad), f);
 }

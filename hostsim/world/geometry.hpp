@@ -103,7 +103,25 @@ struct Obstacles {
   std::optional<double> cast_m(const Vector2d& origin, double bearing_rad, double max_range_m) const {
     return cast_m(origin, Pose::direction(bearing_rad), max_range_m);
   }
-  std::optional<double> cast_m(const Vector2d& origin, const Vector2d& dir, double max_range_m) const;
+  std::optional<double> cast_m(const Vector2d& origin, const Vector2d& dir, double max_range_m) const {
+    // Inline: the laser casts some 7 000 rays a simulated second.
+    double best = max_range_m;
+    bool hit = false;
+    for (const Circle& c : cylinders) {
+      if (const auto t = ray_circle_m(origin, dir, c); t && *t <= best) {
+        best = *t;
+        hit = true;
+      }
+    }
+    for (const Segment& w : walls) {
+      if (const auto t = ray_segment_m(origin, dir, w); t && *t <= best) {
+        best = *t;
+        hit = true;
+      }
+    }
+    if (!hit) return std::nullopt;
+    return best;
+  }
   // Smallest clearance of the footprint to any obstacle; +inf when there are none.
   double clearance_m(const Pose& pose, const Footprint& f) const;
   // The same with cos and sin of the pose's heading given.
