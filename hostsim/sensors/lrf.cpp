@@ -146,6 +146,7 @@ void Urg04lx::measure_until(int64_t t_ns) {
 uint32_t Urg04lx::measure(int step, int64_t t_ns) {
   if (step < kFirstStep || step > kLastStep || t_ns < 0) return kCodeNotMeasurable;
   const world::VehicleState s = world_fast_ != nullptr ? world_fast_->state_at(t_ns) : world_.state_at(t_ns);
+  if (world_fast_ != nullptr && all_out_of_reach(s.pose.x_m, s.pose.y_m)) return kCodeNoReturn;
   // The world bearing θ + α as a rotation of the step's fixed (cos α, sin α).
   double ch, sh;
   heading_trig(s.pose.heading_rad, ch, sh);
@@ -164,6 +165,19 @@ uint32_t Urg04lx::measure(int step, int64_t t_ns) {
   const long mm = std::lround((r + noise_.normal(0.0, p_.range_sigma_m)) * 1000.0);
   if (mm < std::lround(p_.min_range_m * 1000.0) || mm < 20) return kCodeNotMeasurable;
   return static_cast<uint32_t>(mm);
+}
+
+bool Urg04lx::all_out_of_reach(double x_m, double y_m) const {
+  const world::Obstacles& o = world_fast_->obstacles();
+  if (!o.walls.empty()) return false;
+  for (const world::Circle& c : o.cylinders) {
+    // The mount is within |mount_forward_m| of the pose, and a ray meets a
+    // circle no nearer than its centre's distance less its radius.
+    const double reach = p_.max_range_m + c.radius_m + std::abs(p_.mount_forward_m) + 1e-6;
+    const double dx = c.centre_m.x() - x_m, dy = c.centre_m.y() - y_m;
+    if (dx * dx + dy * dy <= reach * reach) return false;
+  }
+  return true;
 }
 
 void Urg04lx::heading_trig(double heading_rad, double& c, double& s) {

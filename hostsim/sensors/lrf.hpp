@@ -160,6 +160,9 @@ class Urg04lx final : public SerialDevice {
   // cosine are short series), so that most steps need no sine or cosine call.
   // The result is the library's to within about an ulp.
   void heading_trig(double heading_rad, double& c, double& s);
+  // No obstacle of the simulation's world within the laser's range of the
+  // vehicle at (x, y) (and no walls): every ray misses, none need be cast.
+  bool all_out_of_reach(double x_m, double y_m) const;
   static constexpr double kAnchorSpanRad = 0.01;
   double anchor_heading_rad_ = 0.0, anchor_cos_ = 1.0, anchor_sin_ = 0.0;
   int64_t phase_ns_, latency_ns_, fault_ns_;
