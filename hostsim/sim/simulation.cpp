@@ -1,16 +1,23 @@
 #include "hostsim/sim/simulation.hpp"
 
+#include <sys/mman.h>
+
 #include <chrono>
+#include <cstdint>
 #include <cmath>
+#include <memory>
+#include <new>
 #include <optional>
 #include <stdexcept>
 
 #include "boards/host/host_board.hpp"
 #include "boards/sim/lockstep.hpp"
 #include "hostsim/bus/can_bus.hpp"
+#include "hostsim/bus/candump.hpp"
 #include "hostsim/report/contour.hpp"
 #include "hostsim/scenario/scenario_world.hpp"
 #include "hostsim/sensors/uart.hpp"
+#include "hostsim/sim/can_log_file.hpp"
 #include "hostsim/sim/master_config.hpp"
 #include "hostsim/sim/node_set.hpp"
 #include "machines/can/message_map.hpp"
@@ -57,6 +64,28 @@ dead_reckoning::EncoderCounts read_encoders() {
   return c;
 }
 
+// The nodes' tick logs, 2.4 MB that their constructors clear, once per process
+// (the nodes are single instances too). Placed in memory advised for huge
+// pages: clearing it then takes two faults of 2 MB instead of some 600 of 4 kB,
+// which cost ~12 us each on a virtual machine (7 ms, the tenth of a run).
+struct TickLogs {
+  rt::TickLog<65536> master, compass, gps_lrf;
+};
+
+TickLogs& tick_logs() {
+  static TickLogs* const logs = [] {
+    constexpr size_t kHugePage = size_t{2} << 20;
+    const size_t bytes = (sizeof(TickLogs) + kHugePage - 1) / kHugePage * kHugePage;
+    void* const map = ::mmap(nullptr, bytes + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (map == MAP_FAILED) return new TickLogs;
+    void* const at =
+        reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(map) + kHugePage - 1) & ~(kHugePage - 1));
+    ::madvise(at, bytes, MADV_HUGEPAGE);  // advice only: without huge pages, 4 kB ones
+    return new (at) TickLogs;
+  }();
+  return *logs;
+}
+
 // The plant node of drive_frames: duties from plant_pwm, a watchdog for a
 // silent master (as hostsim/plant has it).
 struct DrivePlant {
@@ -68,6 +97,7 @@ struct DrivePlant {
   uint64_t pwm_frames = 0;
 };
 constexpr int64_t kPwmTimeoutNs = 100'000'000;
+
 
 void write_pwm(const pwm::PwmDuty& d) {
   world::PwmDuties w;
@@ -166,12 +196,25 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
       ++drive_plant.pwm_frames;
     });
   }
-  if (options.keep_can_log) {
-    can_bus.set_observer([&result](const bus::Delivered& d) { result.can_log.push_back({d.end_ns, d.frame}); });
+  // can.log goes to its file as the frames end, formatted and written by a
+  // thread of its own.
+  std::unique_ptr<CanLogFile> can_log_file;
+  if (!options.can_log_file.empty()) {
+    can_log_file = std::make_unique<CanLogFile>(options.can_log_file);
+    result.can_log_file = options.can_log_file;
+  }
+  if (options.keep_can_log || can_log_file) {
+    can_bus.set_observer([&result, &options, &can_log_file](const bus::Delivered& d) {
+      if (options.keep_can_log) result.can_log.push_back({d.end_ns, d.frame});
+      if (can_log_file) can_log_file->add(d.end_ns, d.frame);
+    });
   }
 
   // One tick log per node: the runtime traces into whichever is installed.
-  static rt::TickLog<65536> master_log, compass_log, gps_lrf_log;
+  TickLogs& logs = tick_logs();
+  rt::TickLog<65536>& master_log = logs.master;
+  rt::TickLog<65536>& compass_log = logs.compass;
+  rt::TickLog<65536>& gps_lrf_log = logs.gps_lrf;
   master_log.clear();
   compass_log.clear();
   gps_lrf_log.clear();
@@ -197,10 +240,11 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
 
   const uint64_t limit_ticks = static_cast<uint64_t>(std::llround(s.time_limit_s * 1000.0));
   const uint64_t sample_every = std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(options.sample_period_s * 1000.0)));
+  // Room for every sample up front: growing would copy them (and fault fresh pages) as it goes.
+  result.samples.reserve(static_cast<size_t>(std::min<uint64_t>(limit_ticks / sample_every + 1, 1u << 20)));
   std::vector<uint8_t> bytes;
-  std::vector<uint32_t> bauds;
   std::vector<uint8_t> lrf_bytes;
-  std::string cmd;
+  std::string cmd, got;
   uint64_t lrf_lost = 0, gps_lost = 0, compass_lost = 0;
   int last_index = 0;
   bool done = false;
@@ -216,11 +260,8 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     bytes.clear();
     w.gps.poll(t, bytes);
     gps_lost += nodes.gps_rx(bytes);
-    bytes.clear();
-    bauds.clear();
-    w.lrf.poll(t, bytes, bauds);
     lrf_bytes.clear();
-    g_loop.lrf_framing_errors += sensors::take_at_baud(bytes, bauds, g_loop.lrf_uart_baud, lrf_bytes);
+    g_loop.lrf_framing_errors += w.lrf.poll_at(t, g_loop.lrf_uart_baud, lrf_bytes);
     lrf_lost += nodes.lrf_rx(lrf_bytes);
     // 2. the bus
     nodes.bus_tick(k);
@@ -232,11 +273,8 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     {
       // The node's commands leave at its UART's rate.
       if (!cmd.empty()) lrf_command_line.send(cmd, t);
-      bytes.clear();
-      bauds.clear();
-      lrf_command_line.deliver(t + kTickNs, bytes, &bauds);
-      std::string got;
-      g_loop.command_framing_errors += sensors::take_at_baud(bytes, bauds, w.lrf.baud(), got);
+      got.clear();
+      g_loop.command_framing_errors += lrf_command_line.deliver_at(t + kTickNs, w.lrf.baud(), got);
       if (!got.empty()) w.lrf.receive(got, t + kTickNs);
     }
     // 4. the world
@@ -318,6 +356,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     if (options.progress && k % 1000 == 999) options.progress((k + 1) * 1e-3, s.time_limit_s);
   }
   const uint64_t ticks_run = k;
+  if (can_log_file) can_log_file->close();
   const auto wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   result.mission_time_s = ticks_run * 1e-3;

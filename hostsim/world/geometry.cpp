@@ -32,21 +32,6 @@ Vector2d Pose::to_world(const Vector2d& body_m) const {
   return {x_m + c * body_m.x() - s * body_m.y(), y_m + s * body_m.x() + c * body_m.y()};
 }
 
-std::optional<double> ray_circle_m(const Vector2d& origin, const Vector2d& dir, const Circle& c) {
-  // |o + t d - c|² = r² with |d| = 1: t² + 2 b t + k = 0.
-  const Vector2d oc = origin - c.centre_m;
-  const double b = oc.dot(dir);
-  const double k = oc.squaredNorm() - c.radius_m * c.radius_m;
-  const double disc = b * b - k;
-  if (disc < 0.0) return std::nullopt;
-  const double root = std::sqrt(disc);
-  if (k > 0.0) {  // outside: both roots share a sign, positive only when heading towards it
-    if (b >= 0.0) return std::nullopt;
-    return k / (-b + root);  // = -b - root, without its cancellation on a grazing ray
-  }
-  return -b + root;  // inside or on the boundary: the exit
-}
-
 std::optional<double> ray_segment_m(const Vector2d& origin, const Vector2d& dir, const Segment& s) {
   const Vector2d e = s.b_m - s.a_m;
   const Vector2d w = s.a_m - origin;
@@ -89,8 +74,11 @@ std::vector<Vector2d> footprint_corners(const Pose& pose, const Footprint& f) {
 }
 
 double footprint_circle_clearance_m(const Pose& pose, const Footprint& f, const Circle& c) {
+  return footprint_circle_clearance_m(pose, std::cos(pose.heading_rad), std::sin(pose.heading_rad), f, c);
+}
+
+double footprint_circle_clearance_m(const Pose& pose, double co, double si, const Footprint& f, const Circle& c) {
   const Vector2d d = c.centre_m - pose.position();
-  const double co = std::cos(pose.heading_rad), si = std::sin(pose.heading_rad);
   const double bx = co * d.x() + si * d.y();
   const double by = -si * d.x() + co * d.y();
   const double ex = std::abs(bx) - 0.5 * f.length_m;
@@ -113,61 +101,17 @@ double footprint_segment_clearance_m(const Pose& pose, const Footprint& f, const
   return best;
 }
 
-std::optional<double> Obstacles::cast_m(const Vector2d& origin, const Vector2d& dir, double max_range_m) const {
-  double best = max_range_m;
-  bool hit = false;
-  for (const Circle& c : cylinders) {
-    if (const auto t = ray_circle_m(origin, dir, c); t && *t <= best) {
-      best = *t;
-      hit = true;
-    }
-  }
-  for (const Segment& w : walls) {
-    if (const auto t = ray_segment_m(origin, dir, w); t && *t <= best) {
-      best = *t;
-      hit = true;
-    }
-  }
-  if (!hit) return std::nullopt;
-  return best;
+double Obstacles::clearance_m(const Pose& pose, const Footprint& f) const {
+  return clearance_m(pose, std::cos(pose.heading_rad), std::sin(pose.heading_rad), f);
 }
 
-double Obstacles::clearance_m(const Pose& pose, const Footprint& f) const {
+double Obstacles::clearance_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const {
   double best = std::numeric_limits<double>::infinity();
-  for (const Circle& c : cylinders) best = std::min(best, footprint_circle_clearance_m(pose, f, c));
+  for (const Circle& c : cylinders) {
+    best = std::min(best, footprint_circle_clearance_m(pose, cos_heading, sin_heading, f, c));
+  }
   for (const Segment& w : walls) best = std::min(best, footprint_segment_clearance_m(pose, f, w));
   return best;
-}
-
-// Angles here are rarely more than a turn away from the range, so a branch
-// usually does the work of fmod (which the 1 kHz pose history would feel).
-double wrap_pi(double angle_rad) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
-  double a = angle_rad;
-  if (a > std::numbers::pi && a <= 3.0 * std::numbers::pi) {
-    a -= two_pi;
-  } else if (a <= -std::numbers::pi && a > -3.0 * std::numbers::pi) {
-    a += two_pi;
-  } else if (a > std::numbers::pi || a <= -std::numbers::pi) {
-    a = std::remainder(a, two_pi);
-  }
-  if (a <= -std::numbers::pi) a += two_pi;
-  return a;
-}
-
-double wrap_two_pi(double angle_rad) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
-  double a = angle_rad;
-  if (a >= two_pi && a < 2.0 * two_pi) {
-    a -= two_pi;
-  } else if (a < 0.0 && a >= -two_pi) {
-    a += two_pi;
-  } else if (a < 0.0 || a >= two_pi) {
-    a = std::fmod(a, two_pi);
-    if (a < 0.0) a += two_pi;
-  }
-  if (a >= two_pi) a = 0.0;
-  return a;
 }
 
 }  // namespace ugv::hostsim::world
