@@ -2,6 +2,7 @@
 // Subcommands of the `ugv` program. Each lives in tools/<name>_command.cpp and
 // registers itself; `ugv --help` lists them, `ugv <name> --help` explains one.
 // Exit status: 0 success, 1 the work failed, 2 bad arguments (one-line reason).
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ const std::vector<Command>& commands();
 
 // Prints "ugv <name>: <reason>" and a pointer to --help on stderr; returns 2.
 int usage_error(const char* command, const std::string& reason);
+// A --seed value: a non-negative decimal integer.
+bool parse_seed(const std::string& v, uint64_t& seed);
+// A --time-limit value: seconds, a positive number.
+bool parse_seconds(const std::string& v, double& seconds);
 // True if args ask for help (-h / --help anywhere).
 bool wants_help(const std::vector<std::string>& args);
 

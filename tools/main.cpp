@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
@@ -23,6 +24,22 @@ const std::vector<Command>& commands() { return registry(); }
 int usage_error(const char* command, const std::string& reason) {
   std::cerr << "ugv " << command << ": " << reason << " (see: ugv " << command << " --help)\n";
   return 2;
+}
+
+bool parse_seed(const std::string& v, uint64_t& seed) {
+  char* end = nullptr;
+  const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || v[0] == '-') return false;
+  seed = n;
+  return true;
+}
+
+bool parse_seconds(const std::string& v, double& seconds) {
+  char* end = nullptr;
+  const double t = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(t > 0)) return false;
+  seconds = t;
+  return true;
 }
 
 bool wants_help(const std::vector<std::string>& args) {

@@ -110,19 +110,18 @@ int run(const std::vector<std::string>& args) {
     } else if (a == "--seed" || a == "--out" || a == "--time-limit" || a == "--images") {
       if (i + 1 >= args.size()) return ugv::tools::usage_error("pil", a + " needs a value");
       const std::string& v = args[++i];
-      char* end = nullptr;
       if (a == "--out") {
         out_dir = v;
       } else if (a == "--images") {
         if (!std::filesystem::is_directory(v)) return ugv::tools::usage_error("pil", "no such folder: " + v);
         pil.image_dir = v;
       } else if (a == "--seed") {
-        const unsigned long long seed = std::strtoull(v.c_str(), &end, 10);
-        if (v.empty() || *end != '\0' || v[0] == '-') return ugv::tools::usage_error("pil", "bad seed: " + v);
+        uint64_t seed = 0;
+        if (!ugv::tools::parse_seed(v, seed)) return ugv::tools::usage_error("pil", "bad seed: " + v);
         options.seed = seed;
       } else {
-        const double limit = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end != '\0' || !(limit > 0)) return ugv::tools::usage_error("pil", "bad time limit: " + v);
+        double limit = 0.0;
+        if (!ugv::tools::parse_seconds(v, limit)) return ugv::tools::usage_error("pil", "bad time limit: " + v);
         options.time_limit_s = limit;
       }
     } else if (!a.empty() && a[0] == '-') {

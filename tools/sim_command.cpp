@@ -186,17 +186,14 @@ int run(const std::vector<std::string>& args) {
         if (!parse_count(v, jobs) || jobs > 64) return ugv::tools::usage_error("sim", "bad job count: " + v);
       } else if (a == "--out") {
         out_dir = v;
+      } else if (a == "--seed") {
+        uint64_t seed = 0;
+        if (!ugv::tools::parse_seed(v, seed)) return ugv::tools::usage_error("sim", "bad seed: " + v);
+        options.seed = seed;
       } else {
-        char* end = nullptr;
-        if (a == "--seed") {
-          const unsigned long long seed = std::strtoull(v.c_str(), &end, 10);
-          if (v.empty() || *end != '\0' || v[0] == '-') return ugv::tools::usage_error("sim", "bad seed: " + v);
-          options.seed = seed;
-        } else {
-          const double limit = std::strtod(v.c_str(), &end);
-          if (v.empty() || *end != '\0' || !(limit > 0)) return ugv::tools::usage_error("sim", "bad time limit: " + v);
-          options.time_limit_s = limit;
-        }
+        double limit = 0.0;
+        if (!ugv::tools::parse_seconds(v, limit)) return ugv::tools::usage_error("sim", "bad time limit: " + v);
+        options.time_limit_s = limit;
       }
     } else if (!a.empty() && a[0] == '-') {
       return ugv::tools::usage_error("sim", "unknown option " + a);

@@ -7,22 +7,16 @@
 namespace ugv::hostsim::bus {
 namespace {
 
-// Stuffing state after SOF: bit 2 the last bit, bits 0..1 its run length − 1.
+// Stuffing state after SOF: bit 2 the last bit, bits 0..1 its run length − 1;
+// one bit through the stuffing rule of can::detail::BitWalker.
 constexpr uint8_t stuff_step(uint8_t state, bool bit, uint16_t& stuff) {
-  bool last = (state >> 2) != 0;
-  unsigned run = (state & 3u) + 1;
-  if (bit == last) {
-    ++run;
-  } else {
-    last = bit;
-    run = 1;
-  }
-  if (run == 5) {
-    ++stuff;
-    last = !bit;
-    run = 1;
-  }
-  return static_cast<uint8_t>((last ? 4u : 0u) | (run - 1));
+  can::detail::BitWalker w;
+  w.last = (state >> 2) != 0;
+  w.run = static_cast<uint8_t>((state & 3u) + 1);
+  w.stuff = stuff;
+  w.stuffing(bit);
+  stuff = w.stuff;
+  return static_cast<uint8_t>((w.last ? 4u : 0u) | (w.run - 1u));
 }
 
 // Per state and group of `width` bits (MSB first): the next state (bits 0..2)

@@ -163,16 +163,15 @@ void DeadReckoning::apply_compass(double encoder_turn_rad) {
 }
 
 // The heading moves by a small angle from one release to the next, so its
-// cosine and sine are the last ones turned by that angle (a series to x^8, its
-// error under 1e-17 below 0.1 rad) instead of the library's, which take
+// cosine and sine are the last ones turned by that angle (guidance::cos_sin's
+// series) instead of the library's, which take
 // thousands of instructions in software double; the library's every 64th time,
 // and after a larger jump, so rounding cannot build up.
 void DeadReckoning::cos_sin(double angle_rad, double& c, double& s) {
   const double d = wrap_pi(angle_rad - trig_rad_);
   if (trig_valid_ && trig_steps_ < 64 && d > -0.1 && d < 0.1) {
-    const double d2 = d * d;
-    const double cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0 - d2 * (1.0 / 40320.0))));
-    const double sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))));
+    double cd = 1.0, sd = 0.0;
+    guidance::cos_sin(d, cd, sd);
     c = trig_cos_ * cd - trig_sin_ * sd;
     s = trig_sin_ * cd + trig_cos_ * sd;
     ++trig_steps_;

@@ -67,6 +67,20 @@ inline double wrap_pi(double angle_rad) {
   return a;
 }
 
+// cos x and sin x; below 0.2 rad (per-step increments and corrections) by
+// their series to x^8 and x^9, within 3e-14 of them and far cheaper than the
+// library's in software double on a core without FPU; the library's beyond.
+inline void cos_sin(double x, double& c, double& s) {
+  if (x > -0.2 && x < 0.2) {
+    const double x2 = x * x;
+    c = 1.0 - x2 * (0.5 - x2 * (1.0 / 24.0 - x2 * (1.0 / 720.0 - x2 * (1.0 / 40320.0))));
+    s = x * (1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0 - x2 * (1.0 / 362880.0)))));
+  } else {
+    c = std::cos(x);
+    s = std::sin(x);
+  }
+}
+
 inline double bearing_rad(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
   return std::atan2(to.y() - from.y(), to.x() - from.x());
 }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "machines/guidance/types.hpp"
+
 namespace ugv::mapper {
 
 using pose_history::Lookup;
@@ -35,25 +37,6 @@ inline int32_t mul_q30(int32_t a, int32_t q) {
   return static_cast<int32_t>((static_cast<int64_t>(a) * q + kHalfQ30) >> 30);
 }
 
-// cos and sin of an angle; small ones (every per-return increment and every
-// correction between pose intervals) by their series, whose error below 0.2 rad
-// is under x^8/8! = 6e-11, far cheaper than the library's in software.
-void cos_sin(double x, double& c, double& s) {
-  if (x > -0.01 && x < 0.01) {
-    // What a pose interval turns per return, and the corrections: the next
-    // terms are below 5e-10 * x^2 and 1e-12 * x.
-    const double x2 = x * x;
-    c = 1.0 - 0.5 * x2;
-    s = x * (1.0 - x2 * (1.0 / 6.0));
-  } else if (x > -0.2 && x < 0.2) {
-    const double x2 = x * x;
-    c = 1.0 - x2 * (0.5 - x2 * (1.0 / 24.0 - x2 * (1.0 / 720.0)));
-    s = x * (1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0))));
-  } else {
-    c = std::cos(x);
-    s = std::sin(x);
-  }
-}
 }  // namespace
 
 TransformStatus scan_coverage(const Scan& scan, const pose_history::PoseHistory& history) {
@@ -124,7 +107,7 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
   int32_t cda = 0, sda = 0;  // the bearing's step, Q30
   {
     double c = 0.0, s = 0.0;
-    cos_sin(d_alpha, c, s);
+    guidance::cos_sin(d_alpha, c, s);
     cda = to_q30(c);
     sda = to_q30(s);
   }
@@ -208,14 +191,14 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
           st = to_q30(std::sin(theta));
           started = true;
         } else {
-          cos_sin(pose_history::wrap_angle_rad(theta - reached), c, s);
+          guidance::cos_sin(pose_history::wrap_angle_rad(theta - reached), c, s);
           const int32_t cq = to_q30(c), sq = to_q30(s);
           rotate(cp, sp, cq, sq);
           rotate(ct, st, cq, sq);
         }
         theta_seed = theta;
         i_seed = i;
-        cos_sin(d_theta, c, s);
+        guidance::cos_sin(d_theta, c, s);
         cdt = to_q30(c);
         sdt = to_q30(s);
         cdp = cda;

@@ -92,10 +92,12 @@ AddStatus Ptem::add(const Eigen::Vector2d& mu_nf_m, double rho_m) {
   // starts the solver when it is not (clear() leaves the slots as they were).
   const bool had = count_ < filled_;
   const Gaussian& last = g_[count_ < kCapacity ? count_ : kCapacity - 1];
-  const SolveStatus solved = had && last.rho_m == rho_m && std::isfinite(rho_m)
-                                 ? SolveStatus::Ok
-                                 : solve_sigma2(rho_m, f_r_, s, had ? last.sigma2_m2 : 0.0);
-  if (had && last.rho_m == rho_m) s = last.sigma2_m2;
+  SolveStatus solved = SolveStatus::Ok;
+  if (had && last.rho_m == rho_m && std::isfinite(rho_m)) {
+    s = last.sigma2_m2;
+  } else {
+    solved = solve_sigma2(rho_m, f_r_, s, had ? last.sigma2_m2 : 0.0);
+  }
   switch (solved) {
     case SolveStatus::Ok: break;
     case SolveStatus::NoSolution: return AddStatus::NoSolution;

@@ -43,7 +43,7 @@ void GpsInput::on_frame(const can::CanFrame& f) {
 
 void GpsInput::prepare() {
   if (config_.origin_given && !frame_.has_origin()) {
-    given_origin_ = frame_.set_origin(config_.origin_lat_deg, config_.origin_lon_deg);
+    frame_.set_origin(config_.origin_lat_deg, config_.origin_lon_deg);  // a failure shows at the first fix
   }
 }
 
@@ -68,10 +68,10 @@ void GpsInput::complete(uint8_t quality) {
     // projections, ~500 000 instructions on the Cortex-M3; prepare() does a
     // given origin's at boot); every fix after it costs a few thousand
     // (LocalFrame::to_nf_near).
-    geo::GeoStatus s = given_origin_;
+    geo::GeoStatus s = geo::GeoStatus::Ok;
     if (!config_.origin_given) {
       s = frame_.set_origin(fix_lat_deg_, fix_lon_deg_);
-    } else if (!frame_.has_origin()) {
+    } else if (!frame_.has_origin()) {  // prepare() did not run, or failed
       s = frame_.set_origin(config_.origin_lat_deg, config_.origin_lon_deg);
     }
     if (s != geo::GeoStatus::Ok) {

@@ -118,7 +118,6 @@ class GpsInput final : public rt::PolledMachine<GpsInput, GpsInputState> {
   bool pending_ = false;
   bool origin_now_ = false;
   bool origin_taken_ = false;  // the frame's origin is in use (given or the first good fix)
-  geo::GeoStatus given_origin_ = geo::GeoStatus::NoOrigin;  // prepare()'s projection
   uint32_t fix_local_us_ = 0;
   dead_reckoning::GpsFix fix_{};
   dead_reckoning::GpsFix last_{};

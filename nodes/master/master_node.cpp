@@ -75,8 +75,8 @@ Telemetry telemetry_m{"telemetry"};
 enum Slot : uint8_t { kCanRxSlot, kCanTxSlot, kDrSlot, kControlSlot, kNavSlot, kBeatSlot, kTelemetrySlot };
 // Budgets: the worst release measured on the target over the whole of
 // thesis-obstacle-1 (`ugv pil`, instructions at 25 MHz) plus 50 %, rounded up
-// to 10 us: can_rx 7 575, can_tx 450, dead_reckoning 14 525, control 7 800,
-// nav 478 475, heartbeat 600, telemetry 111 800 instructions. A slow slot's
+// to 10 us: can_rx 7 575, can_tx 450, dead_reckoning 14 775, control 7 800,
+// nav 480 200, heartbeat 600, telemetry 111 800 instructions. A slow slot's
 // release (nav, telemetry) spans several base ticks: the cooperative scheduler
 // runs the fast slots of those ticks late (slips), the CAN ring holding their
 // frames meanwhile.
@@ -84,9 +84,9 @@ enum Slot : uint8_t { kCanRxSlot, kCanTxSlot, kDrSlot, kControlSlot, kNavSlot, k
 constexpr rt::SlotDecl kSlots[] = {
     {"can_rx",            1,      0,     460,  {&can_rx_m, &compass_mon, &gps_lrf_mon, &gps_in, &scan_rx}},
     {"can_tx",            1,      0,      30,  {&can_tx}},
-    {"dead_reckoning",   10,      1,     880,  {&encoder_step, &dead_reck, &aiding, &pose_step, &recorder}},
+    {"dead_reckoning",   10,      1,     890,  {&encoder_step, &dead_reck, &aiding, &pose_step, &recorder}},
     {"control",          20,      3,     470,  {&tank, &pwm_m, &control_step}},
-    {"nav",             100,      5,   28710,  {&mapper_m, &wps, &vt, &follower_m, &nav_step}},
+    {"nav",             100,      5,   28820,  {&mapper_m, &wps, &vt, &follower_m, &nav_step}},
     {"heartbeat",       100,      7,      40,  {&beat}},
     {"telemetry",      1000,      9,    6710,  {&telemetry_m}},
 };

@@ -28,9 +28,9 @@ namespace {
 // Per-scan budgets in instructions (25 MHz: 25 000 instructions a millisecond;
 // at 10 scans a second 100 000 instructions a scan are 4 % of the core): the
 // worst measured on this scene plus 50 %, as the slot budgets. Measured: the
-// transform 73 200, clusters 152 040 (segmentation 32 640 of them), tracks
-// 24 560, the PTEM 112 560 (three Gaussians solved afresh).
-constexpr uint32_t kTransformBudget = 110000;
+// transform 76 960, clusters 152 040 (segmentation 32 640 of them), tracks
+// 24 560, the PTEM 112 440 (three Gaussians solved afresh).
+constexpr uint32_t kTransformBudget = 116000;
 constexpr uint32_t kClustersBudget = 230000;
 constexpr uint32_t kTracksBudget = 37000;
 constexpr uint32_t kPtemBudget = 170000;
