@@ -9,6 +9,12 @@ namespace ugv::rt {
 using ClockFn = uint32_t (*)();
 
 void set_clock(ClockFn clock);
-uint32_t clock_us();
+
+namespace detail {
+extern ClockFn g_clock;  // never null: set_clock(nullptr) installs a clock that reads 0
+}  // namespace detail
+
+// One indirect call: the scheduler reads it at every slot boundary.
+inline uint32_t clock_us() { return detail::g_clock(); }
 
 }  // namespace ugv::rt

@@ -196,6 +196,28 @@ constexpr bool edges_valid(const Table& table, const char* const (&)[NStates]) {
   return count_of(table) <= kMaxEdges;
 }
 
+// The rules of a polled machine grouped by the state they leave, each group in
+// table order: a release looks only at the rules of the current state.
+template <size_t NStates, size_t NRules>
+struct RulesByState {
+  uint8_t begin[NStates + 1];  // rules leaving state s: rule[begin[s]] ... rule[begin[s + 1] - 1]
+  uint8_t rule[NRules];
+};
+
+template <size_t NStates, class R, size_t NRules>
+constexpr RulesByState<NStates, NRules> rules_by_state(const R (&table)[NRules]) {
+  RulesByState<NStates, NRules> index{};
+  uint8_t n = 0;
+  for (size_t s = 0; s < NStates; ++s) {
+    index.begin[s] = n;
+    for (size_t i = 0; i < NRules; ++i) {
+      if (static_cast<size_t>(table[i].from) == s) index.rule[n++] = static_cast<uint8_t>(i);
+    }
+  }
+  index.begin[NStates] = n;
+  return index;
+}
+
 template <class D>
 constexpr bool test_only(...) {
   return false;
@@ -248,13 +270,14 @@ template <class D, class S>
 class PolledMachine : public MachineCore<D, S> {
  public:
   void release(const Release& r) final {
+    static constexpr auto kRules = detail::rules_by_state<detail::count_of(D::kStateNames)>(D::kTable);
     this->begin_release(r);
     this->evaluate([this] {
       self().on_release();
-      const S now = this->state();
-      for (size_t i = 0; i < this->edge_count(); ++i) {
+      const uint8_t now = this->state_index();
+      for (uint8_t k = kRules.begin[now]; k < kRules.begin[now + 1]; ++k) {
+        const uint8_t i = kRules.rule[k];
         const auto& rule = D::kTable[i];
-        if (rule.from != now) continue;
         if (rule.when != nullptr && !(self().*rule.when)()) continue;
         if (rule.then != nullptr) (self().*rule.then)();
         this->fire_index(i);

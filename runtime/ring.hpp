@@ -31,6 +31,26 @@ class Ring final : public Inbox<T> {
     return true;
   }
 
+  // Producer side: n items in order, as n push() calls would take them (those
+  // that find the ring full are refused and counted); returns how many went in.
+  size_t push_run(const T* items, size_t n) {
+    const uint32_t head = head_.load(std::memory_order_relaxed);
+    const uint32_t tail = tail_.load(std::memory_order_acquire);
+    const size_t room = N - (head - tail);
+    const size_t taken = n < room ? n : room;
+    // In at most two runs of the storage: to its end, then from its start.
+    const size_t at = head & (N - 1);
+    const size_t first = taken < N - at ? taken : N - at;
+    for (size_t i = 0; i < first; ++i) slots_[at + i] = items[i];
+    for (size_t i = first; i < taken; ++i) slots_[i - first] = items[i];
+    if (taken < n) {
+      overflows_.store(overflows_.load(std::memory_order_relaxed) + static_cast<uint32_t>(n - taken),
+                       std::memory_order_relaxed);
+    }
+    head_.store(head + static_cast<uint32_t>(taken), std::memory_order_release);
+    return taken;
+  }
+
   // Consumer side (machine context).
   bool pop(T& out) override {
     const uint32_t tail = tail_.load(std::memory_order_relaxed);

@@ -32,36 +32,42 @@ MachineBase* SchedulerCore::machine(uint8_t trace_id) const {
 
 void SchedulerCore::run_tick(uint32_t tick, uint32_t now_tick) {
   const bool late = static_cast<int32_t>(now_tick - tick) > 0;
+  // One clock read per slot boundary: a slot's time runs from the end of the
+  // slot before it in this tick (the bookkeeping between them is a few
+  // instructions), so a tick of n slots reads the clock n + 1 times, not 2n.
+  bool started = false;
+  uint32_t start_us = 0;
   for (uint8_t i = 0; i < count_; ++i) {
     SlotRuntime& rt = runtime_[i];
     const int32_t overdue = static_cast<int32_t>(tick - rt.next_release);
     if (overdue < 0) continue;
+    const SlotDecl& slot = table_[i];
     // A due release the caller passed over runs now, late; the next one keeps
     // the slot's phase.
     const bool slipped = late || overdue > 0;
     do {
-      rt.next_release += table_[i].period_ticks;
+      rt.next_release += slot.period_ticks;
     } while (static_cast<int32_t>(tick - rt.next_release) >= 0);
-    run_slot(i, tick, slipped);
+    if (!started) {
+      start_us = clock_us();
+      started = true;
+    }
+    const Release r{tick, slot.period_ticks, i, start_us};
+    for (size_t m = 0; m < kMaxMachinesPerSlot && slot.machines[m] != nullptr; ++m) {
+      slot.machines[m]->release(r);
+    }
+    const uint32_t end_us = clock_us();
+    const uint32_t dt = end_us - start_us;
+    start_us = end_us;
+    SlotStats& s = rt.stats;
+    ++s.runs;
+    s.last_us = dt;
+    s.total_us += dt;
+    if (dt < s.min_us) s.min_us = dt;
+    if (dt > s.max_us) s.max_us = dt;
+    if (dt > slot.budget_us) ++s.overruns;
+    if (slipped) ++s.slips;
   }
-}
-
-void SchedulerCore::run_slot(uint8_t i, uint32_t tick, bool late) {
-  const SlotDecl& slot = table_[i];
-  const uint32_t t0 = clock_us();
-  const Release r{tick, slot.period_ticks, i, t0};
-  for (size_t m = 0; m < kMaxMachinesPerSlot && slot.machines[m] != nullptr; ++m) {
-    slot.machines[m]->release(r);
-  }
-  const uint32_t dt = clock_us() - t0;
-  SlotStats& s = runtime_[i].stats;
-  ++s.runs;
-  s.last_us = dt;
-  s.total_us += dt;
-  if (dt < s.min_us) s.min_us = dt;
-  if (dt > s.max_us) s.max_us = dt;
-  if (dt > slot.budget_us) ++s.overruns;
-  if (late) ++s.slips;
 }
 
 void SchedulerCore::format_stats(Text& out) const {

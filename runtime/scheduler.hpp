@@ -118,8 +118,6 @@ class SchedulerCore {
       : table_(table), runtime_(runtime), count_(count) {}
 
  private:
-  void run_slot(uint8_t i, uint32_t tick, bool late);
-
   const SlotDecl* table_;
   SlotRuntime* runtime_;
   uint8_t count_;

@@ -10,7 +10,10 @@ namespace ugv::boards::host {
 uint32_t monotonic_us();
 uint64_t monotonic_ns();
 
-// Makes monotonic_us the runtime's clock (slot statistics, trace durations).
+// Makes a microsecond clock the runtime's (slot statistics, trace durations):
+// the x86-64 time-stamp counter scaled to CLOCK_MONOTONIC's rate where it is
+// invariant, monotonic_us otherwise. Its origin is monotonic_us's at the
+// calibration; the two drift apart by the scale's error (parts per 10^5).
 void install_clock();
 
 // Paces ticks against CLOCK_MONOTONIC (absolute deadlines, so no drift) and

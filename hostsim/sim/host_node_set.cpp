@@ -19,9 +19,7 @@ const NodeSetup* g_setup = nullptr;
 
 template <class Ring>
 uint64_t push_bytes(Ring& ring, const std::vector<uint8_t>& bytes) {
-  uint64_t lost = 0;
-  for (uint8_t b : bytes) lost += ring.push(b) ? 0 : 1;
-  return lost;
+  return bytes.size() - ring.push_run(bytes.data(), bytes.size());
 }
 
 std::vector<TrackView> track_views() {

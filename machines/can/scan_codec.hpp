@@ -64,26 +64,28 @@ constexpr uint8_t data_header(uint8_t scan_id, uint16_t index) {
 }
 
 // CRC-32 as in IEEE 802.3 / zlib (reflected 0x04C11DB7, init and final xor
-// 0xFFFFFFFF; check value of "123456789" is 0xCBF43926). A 16-entry table: small in
-// flash, two steps per byte.
+// 0xFFFFFFFF; check value of "123456789" is 0xCBF43926), a byte at a time from
+// a 256-entry table: 1 KiB of flash in each node that sends or receives scans,
+// for half the instructions of two nibble steps a byte.
 namespace detail {
-constexpr uint32_t crc32_nibble(uint32_t n) {
-  for (int i = 0; i < 4; ++i) n = (n & 1u) != 0 ? (n >> 1) ^ 0xEDB88320u : n >> 1;
-  return n;
+struct Crc32Table {
+  uint32_t entry[256];
+};
+constexpr Crc32Table make_crc32_table() {
+  Crc32Table t{};
+  for (uint32_t b = 0; b < 256; ++b) {
+    uint32_t c = b;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? (c >> 1) ^ 0xEDB88320u : c >> 1;
+    t.entry[b] = c;
+  }
+  return t;
 }
-inline constexpr uint32_t kCrc32Nibbles[16] = {
-    crc32_nibble(0),  crc32_nibble(1),  crc32_nibble(2),  crc32_nibble(3),
-    crc32_nibble(4),  crc32_nibble(5),  crc32_nibble(6),  crc32_nibble(7),
-    crc32_nibble(8),  crc32_nibble(9),  crc32_nibble(10), crc32_nibble(11),
-    crc32_nibble(12), crc32_nibble(13), crc32_nibble(14), crc32_nibble(15)};
+inline constexpr Crc32Table kCrc32Table = make_crc32_table();
 }  // namespace detail
 
 inline constexpr uint32_t kCrc32Init = 0xFFFFFFFFu;
 constexpr uint32_t crc32_update(uint32_t state, uint8_t byte) {
-  state ^= byte;
-  state = (state >> 4) ^ detail::kCrc32Nibbles[state & 0x0Fu];
-  state = (state >> 4) ^ detail::kCrc32Nibbles[state & 0x0Fu];
-  return state;
+  return (state >> 8) ^ detail::kCrc32Table.entry[(state ^ byte) & 0xFFu];
 }
 constexpr uint32_t crc32_final(uint32_t state) { return state ^ 0xFFFFFFFFu; }
 constexpr uint32_t crc32(const uint8_t* bytes, uint32_t n) {

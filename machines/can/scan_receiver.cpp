@@ -101,17 +101,28 @@ void ScanReceiver::data(const CanFrame& f) {
     return;
   }
   ++frames_received_;
-  // At most 7 bytes; the accumulator never holds more than 11 + 8 bits.
-  for (uint8_t i = 1; i < f.dlc; ++i) {
-    crc_state_ = crc32_update(crc_state_, f.data[i]);
-    bits_ |= uint32_t{f.data[i]} << bit_count_;
-    bit_count_ = static_cast<uint8_t>(bit_count_ + 8);
-    while (bit_count_ >= kCodeBits && decoded_ < scan_.count) {
-      scan_.range_mm[decoded_++] = decode_range(static_cast<uint16_t>(bits_ & kMaxCode));
-      bits_ >>= kCodeBits;
-      bit_count_ = static_cast<uint8_t>(bit_count_ - kCodeBits);
+  // The payload in two runs of at most 4 bytes, each decoded after it is
+  // taken: the accumulator holds at most 11 + 32 bits.
+  uint32_t crc = crc_state_;
+  uint64_t bits = bits_;
+  uint8_t bit_count = bit_count_;
+  uint8_t i = 1;
+  while (i < f.dlc) {
+    const uint8_t run_end = static_cast<uint8_t>(i + 4 < f.dlc ? i + 4 : f.dlc);
+    for (; i < run_end; ++i) {
+      crc = crc32_update(crc, f.data[i]);
+      bits |= uint64_t{f.data[i]} << bit_count;
+      bit_count = static_cast<uint8_t>(bit_count + 8);
+    }
+    while (bit_count >= kCodeBits && decoded_ < scan_.count) {
+      scan_.range_mm[decoded_++] = decode_range(static_cast<uint16_t>(bits & kMaxCode));
+      bits >>= kCodeBits;
+      bit_count = static_cast<uint8_t>(bit_count - kCodeBits);
     }
   }
+  crc_state_ = crc;
+  bits_ = static_cast<uint32_t>(bits);
+  bit_count_ = bit_count;
 }
 
 void ScanReceiver::end(const CanFrame& f) {

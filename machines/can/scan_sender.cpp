@@ -17,22 +17,6 @@ constexpr uint64_t field(uint32_t raw) {
   return uint64_t{raw & kMask} << S.start_bit;
 }
 
-// CRC-32 a byte at a time (scan_codec.hpp's crc32() takes two nibble steps
-// per byte: half the instructions here, for 1 KiB of flash).
-struct Crc32Bytes {
-  uint32_t entry[256];
-};
-constexpr Crc32Bytes kCrc32Bytes = [] {
-  Crc32Bytes t{};
-  for (uint32_t b = 0; b < 256; ++b) {
-    uint32_t c = b;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) != 0 ? (c >> 1) ^ 0xEDB88320u : c >> 1;
-    t.entry[b] = c;
-  }
-  return t;
-}();
-static_assert(kCrc32Bytes.entry[1] == crc32_update(0, 1) && kCrc32Bytes.entry[0x80] == crc32_update(0, 0x80));
-
 void put_word(CanFrame& f, uint64_t word) {
   const auto lo = static_cast<uint32_t>(word);
   const auto hi = static_cast<uint32_t>(word >> 32);
@@ -168,7 +152,6 @@ void ScanSender::on_release() {
   if (!ranges_ready(static_cast<uint16_t>(stream_end < bytes ? stream_end : bytes))) return;
   // One time stamp for the frames queued together.
   const uint32_t now_us = rt::clock_us();
-  const uint32_t* const table = kCrc32Bytes.entry;
   bool progressed = false;
   // Bounded by the window.
   while (next_frame_ < frames_ && free > config_.reserve && in_queue < config_.window) {
@@ -186,7 +169,7 @@ void ScanSender::on_release() {
     for (const uint8_t* end = src + payload; src != end; ++src, ++dst) {
       const uint8_t b = *src;
       *dst = b;
-      crc = (crc >> 8) ^ table[(crc ^ b) & 0xFFu];
+      crc = crc32_update(crc, b);
     }
     if (!queue(f)) break;
     crc_ = crc;

@@ -35,6 +35,7 @@
 // marked invalid (Scan::valid).
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "machines/scip/scip_protocol.hpp"
 #include "runtime/machine.hpp"
@@ -380,12 +381,9 @@ void ScipParserCore::take(R& ring, uint16_t budget) {
     // the first LF (no call, no evaluation per byte).
     const size_t room = static_cast<size_t>(cap_ - len_);
     const size_t limit = run < room ? run : room;
-    uint8_t* out = line_ + len_;
-    size_t i = 0;
-    while (i < limit && p[i] != '\n') {
-      out[i] = p[i];
-      ++i;
-    }
+    const void* lf = std::memchr(p, '\n', limit);
+    const size_t i = lf != nullptr ? static_cast<size_t>(static_cast<const uint8_t*>(lf) - p) : limit;
+    std::memcpy(line_ + len_, p, i);
     len_ = static_cast<uint8_t>(len_ + i);
     if (i == run) {
       ring.drop(i);

@@ -3,12 +3,37 @@
 #include <gtest/gtest.h>
 #include <time.h>
 
+#include <cstdlib>
+
+#include "runtime/clock.hpp"
+
 using namespace ugv::boards::host;
 
 TEST(HostBoard, MonotonicClockAdvances) {
   const uint64_t a = monotonic_ns();
   const uint64_t b = monotonic_ns();
   EXPECT_GE(b, a);
+}
+
+// The installed clock (the time-stamp counter where it is invariant) keeps
+// CLOCK_MONOTONIC's rate and origin: a wrong scale or origin shows over 50 ms.
+TEST(HostBoard, InstalledClockKeepsTheMonotonicClocksRate) {
+  install_clock();
+  const uint32_t m0 = monotonic_us();
+  const uint32_t c0 = ugv::rt::clock_us();
+  timespec ts{0, 50'000'000};
+  nanosleep(&ts, nullptr);
+  const uint32_t c1 = ugv::rt::clock_us();
+  const uint32_t m1 = monotonic_us();
+  ugv::rt::set_clock(nullptr);
+  const int64_t monotonic = static_cast<int64_t>(m1 - m0);
+  const int64_t installed = static_cast<int64_t>(c1 - c0);
+  EXPECT_GE(monotonic, 50'000);
+  // Read in nested order, the installed interval lies inside the monotonic one.
+  EXPECT_LE(installed, monotonic + 50);
+  EXPECT_GE(installed, monotonic - 2'000);  // a preemption between two adjacent reads
+  // Same origin: the two clocks read the same microsecond, give or take the calibration's error.
+  EXPECT_LE(std::abs(static_cast<int32_t>(c0 - m0)), 1000);
 }
 
 TEST(HostBoard, PacerRunsEveryTickInOrderAndReportsLateness) {

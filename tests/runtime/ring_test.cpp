@@ -77,3 +77,22 @@ UGV_TEST(Ring, PeekShowsTheOldestContiguousRunAndDropTakesIt) {
   UGV_EXPECT_EQ(v, 10);  // pop and drop take from the same end
   UGV_EXPECT_EQ(r.size(), 2u);
 }
+
+UGV_TEST(Ring, PushRunTakesWhatFitsAcrossTheWrapAndCountsTheRest) {
+  Ring<uint8_t, 8> r;
+  uint8_t v = 0;
+  for (uint8_t i = 0; i < 5; ++i) r.push(i);
+  for (uint8_t i = 0; i < 5; ++i) r.pop(v);  // the next item goes to slot 5
+  const uint8_t run[10] = {10, 11, 12, 13, 14, 15, 16, 17, 18, 19};
+  UGV_EXPECT_EQ(r.push_run(run, 3), 3u);
+  UGV_EXPECT_EQ(r.push_run(run + 3, 7), 5u);  // 8 fit in all; 18 and 19 refused
+  UGV_EXPECT_EQ(r.overflows(), 2u);
+  UGV_EXPECT_EQ(r.size(), 8u);
+  for (uint8_t i = 10; i < 18; ++i) {
+    UGV_ASSERT_TRUE(r.pop(v));
+    UGV_EXPECT_EQ(v, i);
+  }
+  UGV_EXPECT_FALSE(r.pop(v));
+  UGV_EXPECT_EQ(r.push_run(run, 0), 0u);
+  UGV_EXPECT_EQ(r.overflows(), 2u);
+}
