@@ -37,8 +37,7 @@ void ScanReceiver::open_scan(const CanFrame& f) {
   frames_expected_ = data_frame_count(scan_.count);
   frames_received_ = 0;
   decoded_ = 0;
-  bits_ = 0;
-  bit_count_ = 0;
+  carry_count_ = 0;
   crc_state_ = kCrc32Init;
 }
 
@@ -101,28 +100,38 @@ void ScanReceiver::data(const CanFrame& f) {
     return;
   }
   ++frames_received_;
-  // The payload in two runs of at most 4 bytes, each decoded after it is
-  // taken: the accumulator holds at most 11 + 32 bits.
+  // Two codes in every three stream bytes (code 2j = b0 | (b1 & 0xF) << 8,
+  // code 2j + 1 = b1 >> 4 | b2 << 4): the bytes of a triplet that the frame
+  // does not complete wait in carry_ for the next one.
+  uint8_t bytes[2 + kStreamBytesPerFrame];
+  uint8_t n = carry_count_;
+  bytes[0] = carry_[0];
+  bytes[1] = carry_[1];
   uint32_t crc = crc_state_;
-  uint64_t bits = bits_;
-  uint8_t bit_count = bit_count_;
-  uint8_t i = 1;
-  while (i < f.dlc) {
-    const uint8_t run_end = static_cast<uint8_t>(i + 4 < f.dlc ? i + 4 : f.dlc);
-    for (; i < run_end; ++i) {
-      crc = crc32_update(crc, f.data[i]);
-      bits |= uint64_t{f.data[i]} << bit_count;
-      bit_count = static_cast<uint8_t>(bit_count + 8);
-    }
-    while (bit_count >= kCodeBits && decoded_ < scan_.count) {
-      scan_.range_mm[decoded_++] = decode_range(static_cast<uint16_t>(bits & kMaxCode));
-      bits >>= kCodeBits;
-      bit_count = static_cast<uint8_t>(bit_count - kCodeBits);
-    }
+  for (uint8_t i = 1; i < f.dlc; ++i) {
+    const uint8_t b = f.data[i];
+    crc = crc32_update(crc, b);
+    bytes[n++] = b;
   }
   crc_state_ = crc;
-  bits_ = static_cast<uint32_t>(bits);
-  bit_count_ = bit_count;
+  uint16_t* const out = scan_.range_mm;
+  uint16_t k = decoded_;
+  const uint16_t count = scan_.count;
+  uint8_t at = 0;
+  for (; at + 3 <= n && k + 2 <= count; at = static_cast<uint8_t>(at + 3)) {
+    const uint8_t b0 = bytes[at], b1 = bytes[at + 1], b2 = bytes[at + 2];
+    out[k++] = decode_range(static_cast<uint16_t>(b0 | (b1 & 0x0Fu) << 8));
+    out[k++] = decode_range(static_cast<uint16_t>(b1 >> 4 | b2 << 4));
+  }
+  // An odd count ends in two bytes: its last code and four pad bits.
+  if (n - at == 2 && k + 1 == count) {
+    out[k++] = decode_range(static_cast<uint16_t>(bytes[at] | (bytes[at + 1] & 0x0Fu) << 8));
+    at = static_cast<uint8_t>(at + 2);
+  }
+  decoded_ = k;
+  // At most two bytes are left of a well-formed stream (the DLCs were checked).
+  carry_count_ = static_cast<uint8_t>(n - at < 2 ? n - at : 2);
+  for (uint8_t i = 0; i < carry_count_; ++i) carry_[i] = bytes[at + i];
 }
 
 void ScanReceiver::end(const CanFrame& f) {

@@ -104,8 +104,8 @@ class ScanReceiver final : public rt::EventMachine<ScanReceiver, ScanRxState, Sc
   uint16_t frames_expected_ = 0;
   uint16_t frames_received_ = 0;
   uint16_t decoded_ = 0;
-  uint32_t bits_ = 0;  // stream bits not yet decoded, LSB first
-  uint8_t bit_count_ = 0;
+  uint8_t carry_[2] = {};  // stream bytes of a triplet begun in the frame before
+  uint8_t carry_count_ = 0;
   uint32_t crc_state_ = 0;
   uint32_t delivered_ = 0;
   uint32_t drops_[kScanDropReasons] = {};

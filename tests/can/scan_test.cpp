@@ -555,3 +555,34 @@ UGV_TEST(CanScanReceiver, ThroughCanRx) {
   UGV_EXPECT_EQ(sink.scans, 1);
   UGV_EXPECT_EQ(can_rx.frames_unhandled(), 0u);
 }
+
+// Scans of every length from 1 to 30 ranges and a few long ones, odd and even:
+// the triplets of the stream split across frames at every phase, and an odd
+// count's last code shares its two bytes with the pad bits.
+UGV_TEST(CanScanReceiver, RoundTripOfEveryShortLength) {
+  static ScanReceiver rx("scan_test.lengths");
+  static Sink sink;
+  rx.set_sink(&Sink::on, &sink);
+  const uint16_t long_counts[] = {341, 681, 682, 683};
+  for (int c = 1; c <= 34; ++c) {
+    const uint16_t count = c <= 30 ? static_cast<uint16_t>(c) : long_counts[c - 31];
+    LaserScan& s = g_scan;
+    s = LaserScan{};
+    s.first_step = 0;
+    s.last_step = static_cast<uint16_t>(count - 1);
+    s.cluster = 1;
+    s.count = count;
+    s.start_time_us = 1000u * static_cast<uint32_t>(c);
+    // Exact codes (below the knee) that differ in every nibble position.
+    for (uint16_t i = 0; i < count; ++i) s.range_mm[i] = static_cast<uint16_t>((i * 1237u + 20u * c) % 2048u);
+    Wire& w = g_wire;
+    w = Wire{};
+    send_scan(s, w);
+    UGV_ASSERT_EQ(w.count, 2 + data_frame_count(count));
+    const int before = sink.scans;
+    feed_all(rx, w);
+    UGV_ASSERT_EQ(sink.scans, before + 1);
+    UGV_ASSERT_EQ(sink.last.count, count);
+    for (uint16_t i = 0; i < count; ++i) UGV_ASSERT_EQ(sink.last.range_mm[i], s.range_mm[i]);
+  }
+}
