@@ -1,8 +1,10 @@
-// The whole thesis obstacle mission as `ugv sim thesis-obstacle-1 --reproducible`
-// runs it: the three nodes, the CAN bus with every frame written to can.log as
-// it ends, the world and its byte-level sensors. The counter sim_speed is
-// simulated seconds per wall second (the requirement is 1000); one iteration,
-// so that the suite's smoke run stays short.
+// The whole thesis obstacle mission as `ugv sim thesis-obstacle-1` runs it, with
+// the lockstep slot clock (--reproducible, host_clock:0) and with the host's
+// (the default, host_clock:1): the three nodes, the CAN bus with every frame
+// written to can.log as it ends, the world and its byte-level sensors. The
+// counter sim_speed is simulated seconds per wall second (the requirement is
+// 1000); one iteration each, so that the suite's smoke run stays short
+// (--benchmark_repetitions=N for a spread).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -20,7 +22,8 @@ void BM_SimThesisObstacleMission(benchmark::State& state) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ugv_sim_speed_bench";
   std::filesystem::create_directories(dir);
   sim::SimOptions o;
-  o.slot_clock = sim::SimOptions::SlotClock::Virtual;
+  // 0: the lockstep slot clock (--reproducible); 1: the host's (ugv sim's default).
+  o.slot_clock = state.range(0) == 0 ? sim::SimOptions::SlotClock::Virtual : sim::SimOptions::SlotClock::Host;
   o.keep_can_log = false;
   o.can_log_file = (dir / "can.log").string();
   sim::SimResult r;
@@ -34,6 +37,6 @@ void BM_SimThesisObstacleMission(benchmark::State& state) {
   if (!r.success) state.SkipWithError("the mission failed");
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_SimThesisObstacleMission)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimThesisObstacleMission)->ArgName("host_clock")->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
