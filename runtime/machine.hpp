@@ -21,6 +21,7 @@
 // machine is known to the coverage report even if nothing ever constructs it.
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 
 #include "runtime/clock.hpp"
 #include "runtime/fault.hpp"
@@ -196,28 +197,6 @@ constexpr bool edges_valid(const Table& table, const char* const (&)[NStates]) {
   return count_of(table) <= kMaxEdges;
 }
 
-// The rules of a polled machine grouped by the state they leave, each group in
-// table order: a release looks only at the rules of the current state.
-template <size_t NStates, size_t NRules>
-struct RulesByState {
-  uint8_t begin[NStates + 1];  // rules leaving state s: rule[begin[s]] ... rule[begin[s + 1] - 1]
-  uint8_t rule[NRules];
-};
-
-template <size_t NStates, class R, size_t NRules>
-constexpr RulesByState<NStates, NRules> rules_by_state(const R (&table)[NRules]) {
-  RulesByState<NStates, NRules> index{};
-  uint8_t n = 0;
-  for (size_t s = 0; s < NStates; ++s) {
-    index.begin[s] = n;
-    for (size_t i = 0; i < NRules; ++i) {
-      if (static_cast<size_t>(table[i].from) == s) index.rule[n++] = static_cast<uint8_t>(i);
-    }
-  }
-  index.begin[NStates] = n;
-  return index;
-}
-
 template <class D>
 constexpr bool test_only(...) {
   return false;
@@ -270,19 +249,10 @@ template <class D, class S>
 class PolledMachine : public MachineCore<D, S> {
  public:
   void release(const Release& r) final {
-    static constexpr auto kRules = detail::rules_by_state<detail::count_of(D::kStateNames)>(D::kTable);
     this->begin_release(r);
     this->evaluate([this] {
       self().on_release();
-      const uint8_t now = this->state_index();
-      for (uint8_t k = kRules.begin[now]; k < kRules.begin[now + 1]; ++k) {
-        const uint8_t i = kRules.rule[k];
-        const auto& rule = D::kTable[i];
-        if (rule.when != nullptr && !(self().*rule.when)()) continue;
-        if (rule.then != nullptr) (self().*rule.then)();
-        this->fire_index(i);
-        return;
-      }
+      fire_first(this->state_index(), std::make_index_sequence<detail::count_of(D::kTable)>{});
     });
   }
 
@@ -297,6 +267,26 @@ class PolledMachine : public MachineCore<D, S> {
 
  private:
   D& self() { return static_cast<D&>(*this); }
+
+  // The rules in table order, each one unrolled from the constant table: its
+  // state a constant to compare, its condition and action direct calls the
+  // compiler may inline. The first rule leaving `now` whose condition holds
+  // fires; the rest are not looked at.
+  template <size_t... I>
+  void fire_first(uint8_t now, std::index_sequence<I...>) {
+    (void)(try_rule<I>(now) || ...);
+  }
+  template <size_t I>
+  bool try_rule(uint8_t now) {
+    constexpr const Rule<D, S>& rule = D::kTable[I];
+    if (static_cast<uint8_t>(rule.from) != now) return false;
+    if constexpr (rule.when != nullptr) {
+      if (!(self().*rule.when)()) return false;
+    }
+    if constexpr (rule.then != nullptr) (self().*rule.then)();
+    this->fire_index(I);
+    return true;
+  }
 };
 
 // Where an event-fed machine takes its input from (a Ring, usually).
