@@ -54,6 +54,7 @@ Urg04lx::Urg04lx(const LrfParams& p, const world::WorldView& world, world::Rng n
   cur_.fill(kCodeNotMeasurable);
   last_.fill(kCodeNotMeasurable);
   for (int s = 0; s <= kMaxStep; ++s) {
+    alpha_[static_cast<size_t>(s)] = step_bearing_rad(s);
     cos_alpha_[static_cast<size_t>(s)] = std::cos(step_bearing_rad(s));
     sin_alpha_[static_cast<size_t>(s)] = std::sin(step_bearing_rad(s));
   }
@@ -133,6 +134,77 @@ void Urg04lx::advance_to(int64_t t_ns) {
   if (!stalled_) measure_until(t_ns);
 }
 
+void Urg04lx::follow_motion(int64_t t_ns) {
+  motion_ = world_fast_->motion_at(t_ns);
+  if (!cones_hold(motion_)) aim_cones(motion_.from);
+}
+
+inline double Urg04lx::follow_anchor(double heading_rad) {
+  // Headings are in [0, 2π): the difference to the anchor, the short way round.
+  double d = heading_rad - anchor_heading_rad_;
+  if (d > std::numbers::pi) {
+    d -= 2.0 * std::numbers::pi;
+  } else if (d <= -std::numbers::pi) {
+    d += 2.0 * std::numbers::pi;
+  }
+  if (d != 0.0 && !(std::abs(d) < kAnchorSpanRad)) {
+    anchor_heading_rad_ = heading_rad;
+    anchor_cos_ = std::cos(heading_rad);
+    anchor_sin_ = std::sin(heading_rad);
+    return 0.0;
+  }
+  return d;
+}
+
+inline void Urg04lx::rotate_anchor(double d, double& c, double& s) const {
+  if (d == 0.0) {
+    c = anchor_cos_;
+    s = anchor_sin_;
+    return;
+  }
+  // sin d and 1 − cos d by their series (|d| < 0.01: the next terms are below
+  // 1e-22), then the rotation as a small correction of the anchor's pair.
+  const double d2 = d * d;
+  const double sin_d = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+  const double one_minus_cos_d =
+      d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+  c = anchor_cos_ - (anchor_cos_ * one_minus_cos_d + anchor_sin_ * sin_d);
+  s = anchor_sin_ - (anchor_sin_ * one_minus_cos_d - anchor_cos_ * sin_d);
+}
+
+inline bool Urg04lx::misses_every_cylinder(int step, double heading_rad) const {
+  if (casts_all_) return false;
+  const double bearing = heading_rad + alpha_[static_cast<size_t>(step)];
+  for (const Cone& c : cones_) {
+    double off = bearing - c.bearing_rad;
+    while (off > std::numbers::pi) off -= 2.0 * std::numbers::pi;
+    while (off < -std::numbers::pi) off += 2.0 * std::numbers::pi;
+    if (!(std::abs(off) > c.half_width_rad)) return false;
+  }
+  return true;
+}
+
+inline uint32_t Urg04lx::measure(int step, int64_t t_ns) {
+  if (step < kFirstStep || step > kLastStep || t_ns < 0) return kCodeNotMeasurable;
+  double ch, sh;
+  if (world_fast_ == nullptr) {
+    const world::Pose pose = world_.state_at(t_ns).pose;
+    heading_trig(pose.heading_rad, ch, sh);
+    return range_along(step, pose, ch, sh);
+  }
+  if (!motion_.covers(t_ns)) follow_motion(t_ns);
+  if (reach_ == Reach::None) return kCodeNoReturn;
+  if (reach_ == Reach::Unsure) {
+    const world::Pose pose = motion_.pose_at(t_ns);
+    if (all_out_of_reach(pose.x_m, pose.y_m)) return kCodeNoReturn;
+  }
+  const double heading = motion_.heading_at(t_ns);
+  const double d = follow_anchor(heading);
+  if (misses_every_cylinder(step, heading)) return kCodeNoReturn;
+  rotate_anchor(d, ch, sh);
+  return range_along(step, motion_.pose_at(t_ns), ch, sh);
+}
+
 void Urg04lx::measure_until(int64_t t_ns) {
   while (next_step_ <= kMaxStep) {
     const int64_t ts = step_time_ns(cur_rev_, next_step_);
@@ -143,16 +215,11 @@ void Urg04lx::measure_until(int64_t t_ns) {
   }
 }
 
-uint32_t Urg04lx::measure(int step, int64_t t_ns) {
-  if (step < kFirstStep || step > kLastStep || t_ns < 0) return kCodeNotMeasurable;
-  const world::VehicleState s = world_fast_ != nullptr ? world_fast_->state_at(t_ns) : world_.state_at(t_ns);
-  if (world_fast_ != nullptr && all_out_of_reach(s.pose.x_m, s.pose.y_m)) return kCodeNoReturn;
+uint32_t Urg04lx::range_along(int step, const world::Pose& pose, double ch, double sh) {
   // The world bearing θ + α as a rotation of the step's fixed (cos α, sin α).
-  double ch, sh;
-  heading_trig(s.pose.heading_rad, ch, sh);
   const auto i = static_cast<size_t>(step);
   const world::Vector2d dir{ch * cos_alpha_[i] - sh * sin_alpha_[i], sh * cos_alpha_[i] + ch * sin_alpha_[i]};
-  const world::Vector2d origin{s.pose.x_m + p_.mount_forward_m * ch, s.pose.y_m + p_.mount_forward_m * sh};
+  const world::Vector2d origin{pose.x_m + p_.mount_forward_m * ch, pose.y_m + p_.mount_forward_m * sh};
   const std::optional<double> hit =
       world_fast_ != nullptr ? world_fast_->cast_m(origin, dir, p_.max_range_m) : world_.cast_m(origin, dir, p_.max_range_m);
   if (!hit) return kCodeNoReturn;
@@ -180,35 +247,48 @@ bool Urg04lx::all_out_of_reach(double x_m, double y_m) const {
   return true;
 }
 
+bool Urg04lx::cones_hold(const world::TickMotion& m) const {
+  // The tick's poses lie on the segment between its ends, so within the slack
+  // if both ends are.
+  const auto near = [&](double x, double y) {
+    const double dx = x - cone_x_m_, dy = y - cone_y_m_;
+    return dx * dx + dy * dy <= kConeSlackM * kConeSlackM;
+  };
+  return cones_valid_ && near(m.from.x_m, m.from.y_m) && near(m.from.x_m + m.dx_m, m.from.y_m + m.dy_m);
+}
+
+void Urg04lx::aim_cones(const world::Pose& at) {
+  cones_valid_ = true;
+  cone_x_m_ = at.x_m;
+  cone_y_m_ = at.y_m;
+  const world::Obstacles& o = world_fast_->obstacles();
+  casts_all_ = !o.walls.empty();
+  cones_.clear();
+  // A pose within the slack of here, the mount within |mount_forward_m| of the
+  // pose: a ray from there that meets a circle passes from here within its
+  // radius plus both. Small margins keep rounding on the safe side.
+  const double wander = kConeSlackM + std::abs(p_.mount_forward_m);
+  bool some_in = casts_all_, all_out = !casts_all_;
+  for (const world::Circle& c : o.cylinders) {
+    const double dx = c.centre_m.x() - at.x_m, dy = c.centre_m.y() - at.y_m;
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    const double reach = p_.max_range_m + c.radius_m + std::abs(p_.mount_forward_m) + 1e-6;
+    if (dist + kConeSlackM < reach - 1e-9) some_in = true;
+    if (!(dist - kConeSlackM > reach + 1e-9)) all_out = false;
+    const double radius = c.radius_m + wander + 1e-6;
+    if (dist - radius > p_.max_range_m + 1e-6) {
+      cones_.push_back({0.0, -1.0});
+    } else if (dist <= radius) {
+      cones_.push_back({0.0, 4.0});
+    } else {
+      cones_.push_back({std::atan2(dy, dx), std::asin(radius / dist) + 1e-6});
+    }
+  }
+  reach_ = some_in ? Reach::Some : all_out ? Reach::None : Reach::Unsure;
+}
+
 void Urg04lx::heading_trig(double heading_rad, double& c, double& s) {
-  // Headings are in [0, 2π): the difference to the anchor, the short way round.
-  double d = heading_rad - anchor_heading_rad_;
-  if (d > std::numbers::pi) {
-    d -= 2.0 * std::numbers::pi;
-  } else if (d <= -std::numbers::pi) {
-    d += 2.0 * std::numbers::pi;
-  }
-  if (d == 0.0) {
-    c = anchor_cos_;
-    s = anchor_sin_;
-    return;
-  }
-  if (!(std::abs(d) < kAnchorSpanRad)) {
-    anchor_heading_rad_ = heading_rad;
-    anchor_cos_ = std::cos(heading_rad);
-    anchor_sin_ = std::sin(heading_rad);
-    c = anchor_cos_;
-    s = anchor_sin_;
-    return;
-  }
-  // sin d and 1 − cos d by their series (|d| < 0.01: the next terms are below
-  // 1e-22), then the rotation as a small correction of the anchor's pair.
-  const double d2 = d * d;
-  const double sin_d = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
-  const double one_minus_cos_d =
-      d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
-  c = anchor_cos_ - (anchor_cos_ * one_minus_cos_d + anchor_sin_ * sin_d);
-  s = anchor_sin_ - (anchor_sin_ * one_minus_cos_d - anchor_cos_ * sin_d);
+  rotate_anchor(follow_anchor(heading_rad), c, s);
 }
 
 void Urg04lx::end_revolution() {
@@ -269,23 +349,54 @@ void Urg04lx::append_range_block(std::string& out, const std::array<uint32_t, kM
                                  int end, int cluster, bool three_chars) {
   const int chars = three_chars ? 3 : 2;
   const uint32_t cap = three_chars ? (1u << 18) - 1 : (1u << 12) - 1;
-  encoded_.clear();
-  for (int s = start; s <= end; s += cluster) {
-    // A cluster reports its smallest range, errors excluded; all errors: the first code.
-    uint32_t best = 0;
-    bool have_range = false;
-    for (int i = s; i < std::min(s + cluster, end + 1); ++i) {
-      const uint32_t v = values[static_cast<size_t>(i)];
-      if (v >= 20 && (!have_range || v < best)) {
-        best = v;
-        have_range = true;
-      }
+  // The lines of scip::append_data_block, written in place with their sums.
+  const auto data_chars = static_cast<size_t>(((end - start) / cluster + 1) * chars);
+  const size_t lines = (data_chars + scip::kBlockChars - 1) / scip::kBlockChars;
+  const size_t at = out.size();
+  out.resize(at + data_chars + 2 * lines);
+  char* p = out.data() + at;
+  unsigned line_total = 0;
+  size_t line_chars = 0;
+  const auto put = [&](char c) {
+    *p++ = c;
+    line_total += static_cast<uint8_t>(c);
+    if (++line_chars == scip::kBlockChars) {
+      *p++ = static_cast<char>((line_total & 0x3F) + 0x30);
+      *p++ = '\n';
+      line_total = 0;
+      line_chars = 0;
     }
-    if (!have_range) best = values[static_cast<size_t>(s)];
+  };
+  for (int s = start; s <= end; s += cluster) {
+    uint32_t best = values[static_cast<size_t>(s)];
+    if (cluster > 1) {
+      // A cluster reports its smallest range, errors excluded; all errors: the first code.
+      bool have_range = false;
+      for (int i = s; i < std::min(s + cluster, end + 1); ++i) {
+        const uint32_t v = values[static_cast<size_t>(i)];
+        if (v >= 20 && (!have_range || v < best)) {
+          best = v;
+          have_range = true;
+        }
+      }
+      if (!have_range) best = values[static_cast<size_t>(s)];
+    }
     const uint32_t v = std::min(best, cap);
-    for (int i = chars - 1; i >= 0; --i) encoded_ += static_cast<char>(((v >> (6 * i)) & 0x3F) + 0x30);
+    if (line_chars + static_cast<size_t>(chars) < scip::kBlockChars) {  // the group ends inside the line
+      for (int i = chars - 1; i >= 0; --i) {
+        const auto c = static_cast<char>(((v >> (6 * i)) & 0x3F) + 0x30);
+        *p++ = c;
+        line_total += static_cast<uint8_t>(c);
+      }
+      line_chars += static_cast<size_t>(chars);
+      continue;
+    }
+    for (int i = chars - 1; i >= 0; --i) put(static_cast<char>(((v >> (6 * i)) & 0x3F) + 0x30));
   }
-  scip::append_data_block(out, encoded_);
+  if (line_chars > 0) {
+    *p++ = static_cast<char>((line_total & 0x3F) + 0x30);
+    *p++ = '\n';
+  }
 }
 
 std::string Urg04lx::timestamp_line(int64_t t_ns) const {

@@ -38,6 +38,7 @@
 #include <deque>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hostsim/sensors/uart.hpp"
 #include "hostsim/world/rng.hpp"
@@ -154,17 +155,45 @@ class Urg04lx final : public SerialDevice {
   int64_t cur_rev_ = 0;
   int next_step_ = 0;  // next step of cur_rev_ to measure
   bool cur_laser_all_on_ = true;
-  std::array<double, kMaxStep + 1> cos_alpha_{}, sin_alpha_{};
+  // The range a ray from the pose at bearing θ + α reads, given cos θ and sin θ.
+  uint32_t range_along(int step, const world::Pose& pose, double cos_heading, double sin_heading);
+  std::array<double, kMaxStep + 1> alpha_{}, cos_alpha_{}, sin_alpha_{};
   // cos θ and sin θ of each step's heading: exact at an anchor heading, and
   // within kAnchorSpanRad of it a rotation by the difference (whose sine and
   // cosine are short series), so that most steps need no sine or cosine call.
   // The result is the library's to within about an ulp.
   void heading_trig(double heading_rad, double& c, double& s);
+  // The anchor heading_trig would use for heading_rad (moved there when it is
+  // too far), and the difference to it; the steps whose rays are not cast
+  // move it too, so that the ones cast get the same figures.
+  double follow_anchor(double heading_rad);
+  void rotate_anchor(double d, double& c, double& s) const;
+  static constexpr double kAnchorSpanRad = 0.01;
+  double anchor_heading_rad_ = 0.0, anchor_cos_ = 1.0, anchor_sin_ = 0.0;
+
+  // With the simulation's world: the pose over the current tick, and which
+  // rays can meet a cylinder while the vehicle stays within kConeSlackM of
+  // where that was worked out. A ray that surely misses every cylinder reads
+  // "no return" without being cast, as it would when cast.
+  void follow_motion(int64_t t_ns);
   // No obstacle of the simulation's world within the laser's range of the
   // vehicle at (x, y) (and no walls): every ray misses, none need be cast.
   bool all_out_of_reach(double x_m, double y_m) const;
-  static constexpr double kAnchorSpanRad = 0.01;
-  double anchor_heading_rad_ = 0.0, anchor_cos_ = 1.0, anchor_sin_ = 0.0;
+  void aim_cones(const world::Pose& at);
+  bool cones_hold(const world::TickMotion& m) const;
+  bool misses_every_cylinder(int step, double heading_rad) const;
+  enum class Reach { None, Some, Unsure };  // of all_out_of_reach's cylinders, near cone_origin_
+  struct Cone {
+    double bearing_rad;
+    double half_width_rad;  // negative: out of range; above π: around the vehicle
+  };
+  static constexpr double kConeSlackM = 0.02;
+  world::TickMotion motion_{};
+  bool cones_valid_ = false;
+  bool casts_all_ = false;  // walls: every ray is cast
+  Reach reach_ = Reach::Unsure;
+  double cone_x_m_ = 0.0, cone_y_m_ = 0.0;
+  std::vector<Cone> cones_;
   int64_t phase_ns_, latency_ns_, fault_ns_;
   std::array<uint32_t, kMaxStep + 1> cur_{};
   std::array<uint32_t, kMaxStep + 1> last_{};
@@ -172,7 +201,7 @@ class Urg04lx final : public SerialDevice {
   bool last_laser_all_on_ = false;
 
   uint64_t scans_sent_ = 0, scans_skipped_ = 0, bytes_garbled_ = 0;
-  std::string encoded_, reply_, garbled_;  // reused between replies
+  std::string reply_, garbled_;  // reused between replies
 };
 
 }  // namespace ugv::hostsim::sensors

@@ -23,6 +23,37 @@ struct VehicleState {
   double motor_current_a = 0.0;  // both motors
 };
 
+// The pose between two ticks: positions interpolated linearly, the heading
+// along the shorter way round.
+struct TickMotion {
+  int64_t start_ns = 0;
+  int64_t end_ns = 0;  // pose_at holds for start_ns <= t_ns < end_ns
+  int64_t tick_ns = 1;
+  Pose from;
+  double dx_m = 0.0, dy_m = 0.0, dheading_rad = 0.0;
+
+  static TickMotion between(int64_t start_ns, int64_t tick_ns, const Pose& a, const Pose& b) {
+    return {start_ns, start_ns + tick_ns, tick_ns, a, b.x_m - a.x_m, b.y_m - a.y_m,
+            wrap_pi(b.heading_rad - a.heading_rad)};
+  }
+  // Only the tick's start, before the tick has run.
+  static TickMotion at_rest(int64_t start_ns, const Pose& a) { return {start_ns, start_ns + 1, 1, a, 0.0, 0.0, 0.0}; }
+  bool covers(int64_t t_ns) const { return t_ns >= start_ns && t_ns < end_ns; }
+  Pose pose_at(int64_t t_ns) const {
+    const int64_t rem = t_ns - start_ns;
+    if (rem == 0) return from;
+    const double f = fraction(rem);
+    return {from.x_m + f * dx_m, from.y_m + f * dy_m, wrap_two_pi(from.heading_rad + f * dheading_rad)};
+  }
+  // pose_at(t_ns).heading_rad alone.
+  double heading_at(int64_t t_ns) const {
+    const int64_t rem = t_ns - start_ns;
+    if (rem == 0) return from.heading_rad;
+    return wrap_two_pi(from.heading_rad + fraction(rem) * dheading_rad);
+  }
+  double fraction(int64_t rem_ns) const { return static_cast<double>(rem_ns) / static_cast<double>(tick_ns); }
+};
+
 // What a sensor may ask of the world. Tests give sensors scripted worlds.
 class WorldView {
  public:
@@ -50,21 +81,22 @@ class World final : public WorldView {
   // Throws std::out_of_range for a time after time_ns() or older than the
   // history kept: a sensor asking for either is sampled wrongly.
   VehicleState state_at(int64_t t_ns) const override {
-    const int64_t now = time_ns();
-    const int64_t oldest = std::max<int64_t>(0, now - static_cast<int64_t>(history_.size() - 2) * tick_ns_);
-    if (t_ns > now || t_ns < oldest) outside_history(t_ns, oldest, now);
-    // The 1 ms tick of every simulation: a division by a constant (a multiply).
-    const auto k0 = static_cast<uint64_t>(tick_ns_ == kNsPerMs ? t_ns / kNsPerMs : t_ns / tick_ns_);
-    const int64_t rem = t_ns - static_cast<int64_t>(k0) * tick_ns_;
-    if (rem == 0) return history(k0);
+    const uint64_t k0 = tick_at(t_ns);
+    const int64_t start_ns = static_cast<int64_t>(k0) * tick_ns_;
+    if (t_ns == start_ns) return history(k0);
     const VehicleState& a = history(k0);
     const VehicleState& b = history(k0 + 1);
-    const double f = static_cast<double>(rem) / static_cast<double>(tick_ns_);
     VehicleState s = b;  // speeds: the mean over the tick containing t
-    s.pose.x_m = a.pose.x_m + f * (b.pose.x_m - a.pose.x_m);
-    s.pose.y_m = a.pose.y_m + f * (b.pose.y_m - a.pose.y_m);
-    s.pose.heading_rad = wrap_two_pi(a.pose.heading_rad + f * wrap_pi(b.pose.heading_rad - a.pose.heading_rad));
+    s.pose = TickMotion::between(start_ns, tick_ns_, a.pose, b.pose).pose_at(t_ns);
     return s;
+  }
+  // The pose over the tick that contains t_ns, as state_at interpolates it, for
+  // a sensor that samples it many times a tick. Throws as state_at does.
+  TickMotion motion_at(int64_t t_ns) const {
+    const uint64_t k0 = tick_at(t_ns);
+    const int64_t start_ns = static_cast<int64_t>(k0) * tick_ns_;
+    if (start_ns == time_ns()) return TickMotion::at_rest(start_ns, history(k0).pose);  // the next tick has not run
+    return TickMotion::between(start_ns, tick_ns_, history(k0).pose, history(k0 + 1).pose);
   }
   std::optional<double> cast_m(const Vector2d& origin, const Vector2d& dir, double max_range_m) const override {
     return obstacles_.cast_m(origin, dir, max_range_m);
@@ -84,6 +116,14 @@ class World final : public WorldView {
   VehicleState current_state() const;
   [[noreturn]] static void outside_history(int64_t t_ns, int64_t oldest_ns, int64_t now_ns);
   const VehicleState& history(uint64_t tick) const { return history_[tick % history_.size()]; }
+  // The tick that contains t_ns, after checking that t_ns is in the history.
+  uint64_t tick_at(int64_t t_ns) const {
+    const int64_t now = time_ns();
+    const int64_t oldest = std::max<int64_t>(0, now - static_cast<int64_t>(history_.size() - 2) * tick_ns_);
+    if (t_ns > now || t_ns < oldest) outside_history(t_ns, oldest, now);
+    // The 1 ms tick of every simulation: a division by a constant (a multiply).
+    return static_cast<uint64_t>(tick_ns_ == kNsPerMs ? t_ns / kNsPerMs : t_ns / tick_ns_);
+  }
 
   Tank tank_;
   Obstacles obstacles_;
