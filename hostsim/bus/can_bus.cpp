@@ -39,9 +39,14 @@ class CallbackScope {
 }  // namespace
 
 CanBus::CanBus(BusParams params)
-    : params_(std::move(params)), now_ns_(params_.start_ns), idle_since_ns_(params_.start_ns) {
+    : params_(std::move(params)),
+      now_ns_(params_.start_ns),
+      idle_since_ns_(params_.start_ns),
+      window_busy_ns_(1, 0),
+      window_start_ns_(params_.start_ns) {
   if (params_.bitrate == 0) throw std::invalid_argument("CanBus: bit rate must be positive");
   if (params_.load_window_ns <= 0) throw std::invalid_argument("CanBus: load window must be positive");
+  for (size_t bits = 0; bits < frame_ns_.size(); ++bits) frame_ns_[bits] = duration_ns(static_cast<uint32_t>(bits));
 }
 
 CanBus::~CanBus() = default;
@@ -92,6 +97,7 @@ bool CanBus::try_send(int node, const can::CanFrame& frame) {
   // Bytes past dlc are never sent; clearing them keeps equal frames equal in logs.
   for (uint8_t i = frame.dlc; i < can::kMaxDlc; ++i) l.frame.data[i] = 0;
   n.fifo.push_back(l);
+  ++queued_;
   return true;
 }
 
@@ -112,38 +118,52 @@ void CanBus::add_busy(int64_t start_ns, int64_t end_ns) {
   const int64_t w = params_.load_window_ns;
   int64_t t = start_ns;
   while (t < end_ns) {
-    const auto k = static_cast<size_t>((t - params_.start_ns) / w);
-    const int64_t window_end = params_.start_ns + static_cast<int64_t>(k + 1) * w;
-    const int64_t upto = std::min(end_ns, window_end);
-    if (window_busy_ns_.size() <= k) window_busy_ns_.resize(k + 1, 0);
-    window_busy_ns_[k] += upto - t;
+    // Mostly the window of the frame before.
+    if (t < window_start_ns_ || t - window_start_ns_ >= w) {
+      window_ = static_cast<size_t>((t - params_.start_ns) / w);
+      window_start_ns_ = params_.start_ns + static_cast<int64_t>(window_) * w;
+      if (window_busy_ns_.size() <= window_) window_busy_ns_.resize(window_ + 1, 0);
+    }
+    const int64_t upto = std::min(end_ns, window_start_ns_ + w);
+    window_busy_ns_[window_] += upto - t;
     t = upto;
   }
 }
 
 bool CanBus::start_next(int64_t limit_ns) {
-  int64_t earliest_ns = 0;
-  bool any = false;
+  if (queued_ == 0) return false;
+  // One pass: the lowest id among the heads already waiting when the bus went
+  // idle (arbitration then, at idle_since_ns_), else among the heads loaded
+  // first after that (arbitration at their loading). Strict < keeps the lower
+  // node index on equal ids.
+  Node* waiting = nullptr;
+  Node* first = nullptr;
+  int64_t first_ns = 0;
   for (const auto& n : nodes_) {
     if (n->fifo.empty()) continue;
-    if (!any || n->fifo.front().loaded_ns < earliest_ns) earliest_ns = n->fifo.front().loaded_ns;
-    any = true;
+    const Loaded& head = n->fifo.front();
+    if (head.loaded_ns <= idle_since_ns_) {
+      if (waiting == nullptr || head.frame.id < waiting->fifo.front().frame.id) waiting = n.get();
+    } else if (first == nullptr || head.loaded_ns < first_ns ||
+               (head.loaded_ns == first_ns && head.frame.id < first->fifo.front().frame.id)) {
+      first = n.get();
+      first_ns = head.loaded_ns;
+    }
   }
-  if (!any) return false;
-  const int64_t arbitration_ns = std::max(idle_since_ns_, earliest_ns);
+  Node* const winner = waiting != nullptr ? waiting : first;
+  const int64_t arbitration_ns = waiting != nullptr ? idle_since_ns_ : first_ns;
   if (arbitration_ns >= limit_ns) return false;
 
-  // Strict < keeps the lower node index on equal ids.
-  Node* winner = nullptr;
-  for (const auto& n : nodes_) {
-    if (n->fifo.empty() || n->fifo.front().loaded_ns > arbitration_ns) continue;
-    if (winner == nullptr || n->fifo.front().frame.id < winner->fifo.front().frame.id) winner = n.get();
-  }
   const can::CanFrame& f = winner->fifo.front().frame;
-  const uint16_t bits = bus_bits(f);
-  const int64_t end_ns = arbitration_ns + duration_ns(bits);
+  const uint16_t bits = bus_bits_(f);
+  const int64_t end_ns = arbitration_ns + (bits < frame_ns_.size() ? frame_ns_[bits] : duration_ns(bits));
   on_wire_ = OnWire{winner->index, arbitration_ns, end_ns, bits};
-  add_busy(arbitration_ns, end_ns);
+  if (arbitration_ns >= window_start_ns_ && end_ns - window_start_ns_ <= params_.load_window_ns) {
+    busy_committed_ns_ += end_ns - arbitration_ns;  // add_busy's common case: within the last frame's window
+    window_busy_ns_[window_] += end_ns - arbitration_ns;
+  } else {
+    add_busy(arbitration_ns, end_ns);
+  }
   return true;
 }
 
@@ -153,6 +173,7 @@ void CanBus::finish_on_wire() {
   const Loaded sent = sender.fifo.front();
   // The mailbox frees at the end of the frame, before anyone reacts to it.
   sender.fifo.pop_front();
+  --queued_;
   on_wire_.reset();
   idle_since_ns_ = w.end_ns;
   now_ns_ = w.end_ns;

@@ -52,6 +52,7 @@
 #include <string>
 #include <vector>
 
+#include "hostsim/bus/frame_bits.hpp"
 #include "machines/can/can_frame.hpp"
 #include "machines/can/can_tx.hpp"
 
@@ -179,9 +180,14 @@ class CanBus {
   std::optional<OnWire> on_wire_;
   bool in_callback_ = false;
 
+  BusBitsMemo bus_bits_;
+  size_t queued_ = 0;  // frames in all mailboxes, the one on the wire included
+  std::array<int64_t, 256> frame_ns_{};  // duration_ns(bits) by bits
   uint64_t frames_ = 0;
   int64_t busy_committed_ns_ = 0;         // whole frames started so far, including any on the wire
   std::vector<int64_t> window_busy_ns_;  // the same, split over the load windows
+  size_t window_ = 0;                    // the window the last frame ended in
+  int64_t window_start_ns_;
   std::map<uint16_t, IdStats> id_stats_;
   std::array<IdStats*, can::kMaxStandardId + 1> id_slot_{};  // into id_stats_ (map nodes stay put)
 };

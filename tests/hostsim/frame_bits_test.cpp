@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <vector>
 
 #include "hostsim/bus/frame_bits.hpp"
 #include "machines/can/bit_length.hpp"
@@ -58,5 +59,30 @@ TEST(FrameBits, RandomFrames) {
     // Long runs of equal bits too, which is where stuffing happens.
     if ((r >> 20) % 4 == 0) f.data[(r >> 24) % 8] = (r >> 27) % 2 != 0 ? 0xFF : 0x00;
     ASSERT_EQ(ugv::hostsim::bus::bus_bits(f), can::bus_bits(f)) << "frame " << k;
+  }
+}
+
+// The memo gives can::bus_bits() for frames it holds, frames it never saw and
+// frames whose slot another has taken since; bytes past the DLC do not count.
+TEST(FrameBits, MemoEqualsTheBitByBitCount) {
+  ugv::hostsim::bus::BusBitsMemo memo;
+  Bits rng{20261219};
+  std::vector<can::CanFrame> seen;
+  for (int k = 0; k < 200'000; ++k) {
+    const uint64_t r = rng.next();
+    can::CanFrame f;
+    if (!seen.empty() && r % 3 != 0) {
+      f = seen[(r >> 8) % seen.size()];  // a frame sent before
+    } else {
+      f.id = static_cast<uint16_t>(r & can::kMaxStandardId);
+      f.dlc = static_cast<uint8_t>((r >> 11) % 9);
+      const uint64_t d = rng.next();
+      for (int i = 0; i < 8; ++i) f.data[i] = static_cast<uint8_t>(d >> (8 * i));
+      if (seen.size() < 20'000) seen.push_back(f);
+    }
+    if ((r >> 40) % 5 == 0) {  // the same frame with other bytes past its DLC
+      for (int i = f.dlc; i < 8; ++i) f.data[i] = static_cast<uint8_t>(rng.next());
+    }
+    ASSERT_EQ(memo(f), can::bus_bits(f)) << "frame " << k;
   }
 }
