@@ -1,5 +1,7 @@
 #include "hostsim/bus/candump.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -148,57 +150,85 @@ void check_channel(std::string_view channel) {
 // The longest line: "(" 10 digits "." 6 digits ") " channel " " 3 digits "#" 16 digits.
 constexpr size_t kLineBytesBesidesChannel = 1 + 10 + 1 + 6 + 2 + 1 + 3 + 1 + 16;
 
-// Writes the line (no newline) into out, which holds kLineBytesBesidesChannel +
-// channel.size() bytes; returns its length. The frame and the channel are checked.
-size_t format_into(char* out, int64_t t_ns, std::string_view channel, const can::CanFrame& frame,
-                   int64_t epoch_offset_ns) {
+constexpr std::array<char, 200> make_decimal_pairs() {
+  std::array<char, 200> t{};
+  for (int i = 0; i < 100; ++i) {
+    t[static_cast<size_t>(2 * i)] = static_cast<char>('0' + i / 10);
+    t[static_cast<size_t>(2 * i + 1)] = static_cast<char>('0' + i % 10);
+  }
+  return t;
+}
+
+constexpr std::array<char, 512> make_hex_pairs() {
+  constexpr char kHex[] = "0123456789ABCDEF";
+  std::array<char, 512> t{};
+  for (int i = 0; i < 256; ++i) {
+    t[static_cast<size_t>(2 * i)] = kHex[i >> 4];
+    t[static_cast<size_t>(2 * i + 1)] = kHex[i & 0xF];
+  }
+  return t;
+}
+
+constexpr auto kDecimalPairs = make_decimal_pairs();
+constexpr auto kHexPairs = make_hex_pairs();
+
+}  // namespace
+
+// `seconds` keeps the digits of the last second written: lines come in time
+// order, many to a second.
+size_t format_candump_into(char* out, int64_t t_ns, std::string_view channel, const can::CanFrame& frame,
+                           int64_t epoch_offset_ns, CandumpSeconds& seconds) {
   if (!can::valid(frame)) throw std::invalid_argument("candump: frame is not a valid CAN 2.0A data frame");
   int64_t stamp_ns = 0;
   if (__builtin_add_overflow(epoch_offset_ns, t_ns, &stamp_ns) || stamp_ns < 0) {
     throw std::invalid_argument("candump: timestamp out of range (t " + std::to_string(t_ns) + " ns, offset " +
                                 std::to_string(epoch_offset_ns) + " ns)");
   }
-  static constexpr char kHex[] = "0123456789ABCDEF";
   const auto stamp_us = static_cast<uint64_t>(stamp_ns / kNsPerUs);
   // Seconds zero-padded to 10 digits (an int64 of nanoseconds has no more).
-  uint64_t sec = stamp_us / kUsPerS;
-  uint64_t usec = stamp_us % kUsPerS;
+  const uint64_t sec = stamp_us / kUsPerS;
+  if (sec != seconds.value) {
+    seconds.value = sec;
+    uint64_t rest = sec;
+    for (int i = 9; i >= 0; --i) {
+      seconds.digits[i] = static_cast<char>('0' + rest % 10);
+      rest /= 10;
+    }
+  }
+  auto usec = static_cast<unsigned>(stamp_us % kUsPerS);
   char* p = out;
   *p++ = '(';
-  for (int i = 9; i >= 0; --i) {
-    p[i] = static_cast<char>('0' + sec % 10);
-    sec /= 10;
-  }
+  std::memcpy(p, seconds.digits, 10);
   p += 10;
   *p++ = '.';
-  for (int i = 5; i >= 0; --i) {
-    p[i] = static_cast<char>('0' + usec % 10);
-    usec /= 10;
+  for (int i = 2; i >= 0; --i) {
+    std::memcpy(p + 2 * i, &kDecimalPairs[2 * (usec % 100)], 2);
+    usec /= 100;
   }
   p += 6;
   *p++ = ')';
   *p++ = ' ';
-  for (char c : channel) *p++ = c;
+  std::memcpy(p, channel.data(), channel.size());
+  p += channel.size();
   *p++ = ' ';
-  *p++ = kHex[(frame.id >> 8) & 0xF];
-  *p++ = kHex[(frame.id >> 4) & 0xF];
-  *p++ = kHex[frame.id & 0xF];
+  *p++ = kHexPairs[2 * ((frame.id >> 8) & 0xF) + 1];
+  std::memcpy(p, &kHexPairs[2 * (frame.id & 0xFF)], 2);
+  p += 2;
   *p++ = '#';
   for (uint8_t k = 0; k < frame.dlc; ++k) {
-    *p++ = kHex[frame.data[k] >> 4];
-    *p++ = kHex[frame.data[k] & 0xF];
+    std::memcpy(p, &kHexPairs[2 * frame.data[k]], 2);
+    p += 2;
   }
   return static_cast<size_t>(p - out);
 }
-
-}  // namespace
 
 std::string format_candump_line(int64_t t_ns, std::string_view channel, const can::CanFrame& frame,
                                 int64_t epoch_offset_ns) {
   if (!can::valid(frame)) throw std::invalid_argument("candump: frame is not a valid CAN 2.0A data frame");
   check_channel(channel);
   std::string line(kLineBytesBesidesChannel + channel.size(), '\0');
-  line.resize(format_into(line.data(), t_ns, channel, frame, epoch_offset_ns));
+  CandumpSeconds seconds;
+  line.resize(format_candump_into(line.data(), t_ns, channel, frame, epoch_offset_ns, seconds));
   return line;
 }
 
@@ -238,20 +268,43 @@ CandumpWriter::CandumpWriter(const std::string& path, std::string channel, int64
   if (!file_.is_open()) throw std::runtime_error(open_error("writing", path));
 }
 
+void CandumpWriter::check_channel_once(const can::CanFrame& frame) {
+  if (channel_checked_) return;
+  if (!can::valid(frame)) throw std::invalid_argument("candump: frame is not a valid CAN 2.0A data frame");
+  check_channel(channel_);
+  channel_checked_ = true;
+}
+
 void CandumpWriter::write(int64_t t_ns, const can::CanFrame& frame) {
-  if (!channel_checked_) {
-    if (!can::valid(frame)) throw std::invalid_argument("candump: frame is not a valid CAN 2.0A data frame");
-    check_channel(channel_);
-    channel_checked_ = true;
-  }
+  check_channel_once(frame);
   if (line_.size() < kLineBytesBesidesChannel + channel_.size() + 1) {
     line_.resize(kLineBytesBesidesChannel + channel_.size() + 1);
   }
-  const size_t n = format_into(line_.data(), t_ns, channel_, frame, epoch_offset_ns_);
+  const size_t n = format_candump_into(line_.data(), t_ns, channel_, frame, epoch_offset_ns_, seconds_);
   line_[n] = '\n';
   out_->write(line_.data(), static_cast<std::streamsize>(n + 1));
   if (!*out_) throw std::runtime_error("candump: writing to " + where_ + " failed");
   ++lines_;
+}
+
+void CandumpWriter::write(const CandumpFrame* frames, size_t count) {
+  if (count == 0) return;
+  check_channel_once(frames[0].frame);
+  const size_t longest = kLineBytesBesidesChannel + channel_.size() + 1;
+  constexpr size_t kLinesAWrite = 1024;
+  line_.resize(std::max(line_.size(), longest * std::min(count, kLinesAWrite)));
+  for (size_t done = 0; done < count;) {
+    const size_t lines = std::min(count - done, kLinesAWrite);
+    char* p = line_.data();
+    for (size_t i = done; i < done + lines; ++i) {
+      p += format_candump_into(p, frames[i].t_ns, channel_, frames[i].frame, epoch_offset_ns_, seconds_);
+      *p++ = '\n';
+    }
+    out_->write(line_.data(), static_cast<std::streamsize>(p - line_.data()));
+    if (!*out_) throw std::runtime_error("candump: writing to " + where_ + " failed");
+    lines_ += lines;
+    done += lines;
+  }
 }
 
 void CandumpWriter::write(const Delivered& delivered) { write(delivered.end_ns, delivered.frame); }

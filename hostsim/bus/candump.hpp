@@ -62,6 +62,23 @@ std::string format_candump_line(int64_t t_ns, std::string_view channel, const ca
 // Parses one line (no newline; a trailing '\r' is accepted). Throws CandumpError.
 CandumpRecord parse_candump_line(std::string_view line, size_t line_no, int64_t epoch_offset_ns = 0);
 
+// A frame with the simulation time it is logged at.
+struct CandumpFrame {
+  int64_t t_ns = 0;
+  can::CanFrame frame;
+};
+
+// The digits of the whole seconds last formatted.
+struct CandumpSeconds {
+  uint64_t value = UINT64_MAX;
+  char digits[10] = {};
+};
+
+// format_candump_line() into out, which holds 41 bytes + channel.size(); returns
+// the line's length. The channel is not checked.
+size_t format_candump_into(char* out, int64_t t_ns, std::string_view channel, const can::CanFrame& frame,
+                           int64_t epoch_offset_ns, CandumpSeconds& seconds);
+
 class CandumpWriter {
  public:
   explicit CandumpWriter(std::ostream& out, std::string channel = "can0", int64_t epoch_offset_ns = 0);
@@ -73,6 +90,8 @@ class CandumpWriter {
 
   // Throws std::runtime_error when the stream fails (disk full, closed pipe).
   void write(int64_t t_ns, const can::CanFrame& frame);
+  // Lines in order, handed to the stream a thousand at a time.
+  void write(const CandumpFrame* frames, size_t count);
   // A frame seen on the simulated bus, stamped at its end of frame.
   void write(const Delivered& delivered);
   void flush();
@@ -87,8 +106,11 @@ class CandumpWriter {
   std::string channel_;
   int64_t epoch_offset_ns_;
   uint64_t lines_ = 0;
+  void check_channel_once(const can::CanFrame& frame);
+
   bool channel_checked_ = false;
-  std::string line_;  // one formatted line
+  CandumpSeconds seconds_;
+  std::string line_;  // the formatted lines of one write to the stream
 };
 
 class CandumpReader {

@@ -30,7 +30,7 @@ void CanLogFile::write_loop() {
     std::string error;
     if (!failed) {
       try {
-        for (size_t i = 0; i < n; ++i) writer_.write(writing_[i].t_ns, writing_[i].frame);
+        writer_.write(writing_.data(), n);
       } catch (const std::exception& e) {
         error = e.what();
       }

@@ -28,7 +28,7 @@ class CanLogFile {
   // A frame that ended on the bus at t_ns. Throws std::runtime_error once a
   // write has failed.
   void add(int64_t t_ns, const can::CanFrame& frame) {
-    Record& r = filling_[filled_++];
+    bus::CandumpFrame& r = filling_[filled_++];
     r.t_ns = t_ns;
     r.frame = frame;
     if (filled_ == filling_.size()) hand_over();
@@ -39,16 +39,12 @@ class CanLogFile {
   void close();
 
  private:
-  struct Record {
-    int64_t t_ns;
-    can::CanFrame frame;
-  };
   void hand_over();
   void write_loop();
 
   std::string path_;
   bus::CandumpWriter writer_;  // the thread's, once started
-  std::vector<Record> filling_, writing_;
+  std::vector<bus::CandumpFrame> filling_, writing_;
   size_t filled_ = 0;
   std::thread thread_;
   std::mutex mutex_;

@@ -233,3 +233,31 @@ TEST(Candump, AParsedLineThatIsEmptyIsAnError) {
     EXPECT_NE(std::string(e.what()).find("candump line 12: empty line"), std::string::npos) << e.what();
   }
 }
+
+// Lines written many at a time are the lines written one by one, across
+// seconds and calls (the digits of the second are kept between lines).
+TEST(Candump, ManyLinesAtATimeAreTheLinesOneByOne) {
+  std::vector<b::CandumpFrame> frames;
+  for (int i = 0; i < 3000; ++i) {
+    can::CanFrame f;
+    f.id = static_cast<uint16_t>((i * 613) & 0x7FF);
+    f.dlc = static_cast<uint8_t>(i % 9);
+    for (int k = 0; k < f.dlc; ++k) f.data[k] = static_cast<uint8_t>(i * 7 + 45 * k);
+    frames.push_back({int64_t{i} * 3'999'999 + (i % 5 == 0 ? 999 : 0), f});  // ~12 s, ~250 lines a second
+  }
+  for (const int64_t offset : {int64_t{0}, int64_t{1'700'000'000} * kS + 999'999'000}) {
+    std::ostringstream one, many;
+    b::CandumpWriter w1(one, "vcan7", offset), wn(many, "vcan7", offset);
+    std::string expected;
+    for (const b::CandumpFrame& f : frames) {
+      w1.write(f.t_ns, f.frame);
+      expected += b::format_candump_line(f.t_ns, "vcan7", f.frame, offset) + "\n";
+    }
+    wn.write(frames.data(), 1);
+    wn.write(frames.data() + 1, 1500);
+    wn.write(frames.data() + 1501, frames.size() - 1501);
+    EXPECT_EQ(many.str(), one.str());
+    EXPECT_EQ(many.str(), expected);
+    EXPECT_EQ(wn.lines_written(), frames.size());
+  }
+}
