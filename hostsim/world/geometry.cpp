@@ -83,8 +83,10 @@ double footprint_circle_clearance_m(const Pose& pose, double co, double si, cons
   const double by = -si * d.x() + co * d.y();
   const double ex = std::abs(bx) - 0.5 * f.length_m;
   const double ey = std::abs(by) - 0.5 * f.width_m;
-  // Signed distance from the centre to the rectangle (negative inside).
-  const double outside = std::hypot(std::max(ex, 0.0), std::max(ey, 0.0));
+  // Signed distance from the centre to the rectangle (negative inside);
+  // hypot(x, 0) is |x| exactly (C Annex F), and beside a side one is 0.
+  const double ox = std::max(ex, 0.0), oy = std::max(ey, 0.0);
+  const double outside = oy == 0.0 ? ox : ox == 0.0 ? oy : std::hypot(ox, oy);
   const double inside = std::min(std::max(ex, ey), 0.0);
   return outside + inside - c.radius_m;
 }
@@ -98,6 +100,22 @@ double footprint_segment_clearance_m(const Pose& pose, const Footprint& f, const
   // Apart: the closest pair involves an endpoint of the segment or a corner.
   double best = std::min(point_footprint_distance_m(s.a_m, pose, f), point_footprint_distance_m(s.b_m, pose, f));
   for (const Vector2d& corner : k) best = std::min(best, point_segment_distance_m(corner, s));
+  return best;
+}
+
+double Obstacles::clearance_lower_bound_m(const Pose& pose, double co, double si, const Footprint& f) const {
+  if (!walls.empty()) return -std::numeric_limits<double>::infinity();
+  double best = std::numeric_limits<double>::infinity();
+  for (const Circle& c : cylinders) {
+    // As footprint_circle_clearance_m: the distance to the rectangle is at
+    // least max(ex, ey) outside it and exactly that inside.
+    const Vector2d d = c.centre_m - pose.position();
+    const double bx = co * d.x() + si * d.y();
+    const double by = -si * d.x() + co * d.y();
+    const double ex = std::abs(bx) - 0.5 * f.length_m;
+    const double ey = std::abs(by) - 0.5 * f.width_m;
+    best = std::min(best, std::max(ex, ey) - c.radius_m);
+  }
   return best;
 }
 

@@ -126,6 +126,9 @@ struct Obstacles {
   double clearance_m(const Pose& pose, const Footprint& f) const;
   // The same with cos and sin of the pose's heading given.
   double clearance_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const;
+  // At most clearance_m(pose, cos_heading, sin_heading, f), with no hypot:
+  // each cylinder's centre beyond the nearer of the rectangle's side lines.
+  double clearance_lower_bound_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const;
 };
 
 // Angles here are rarely more than a turn away from the range, so a branch

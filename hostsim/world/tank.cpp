@@ -60,13 +60,18 @@ void Tank::set_duties(const PwmDuties& d) {
   check(d.left_forward, "left_forward");
   check(d.left_back, "left_back");
   duties_ = d;
+  commands_known_ = false;
 }
 
 void Tank::step(double dt_s) {
-  const double wmax = omega_max_radps();
-  const double stall = params_.stall_duty;
-  const double cmd_l = gains_.left * side_omega_radps(duties_.left_forward, duties_.left_back, wmax, stall);
-  const double cmd_r = gains_.right * side_omega_radps(duties_.right_forward, duties_.right_back, wmax, stall);
+  if (!commands_known_) {
+    const double wmax = omega_max_radps();
+    const double stall = params_.stall_duty;
+    command_left_radps_ = gains_.left * side_omega_radps(duties_.left_forward, duties_.left_back, wmax, stall);
+    command_right_radps_ = gains_.right * side_omega_radps(duties_.right_forward, duties_.right_back, wmax, stall);
+    commands_known_ = true;
+  }
+  const double cmd_l = command_left_radps_, cmd_r = command_right_radps_;
 
   // Exact first-order response and its mean over the step.
   if (dt_s != lag_dt_s_) {  // e^{-h/τ} and (τ/h)(1 − e^{-h/τ}), fixed for a fixed tick

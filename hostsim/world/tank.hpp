@@ -123,6 +123,10 @@ class Tank {
   MotorGains gains_;
   Pose pose_;
   PwmDuties duties_;
+  // The commanded sprocket speeds of duties_ (the duties change a few times a
+  // second, the tank steps a thousand).
+  bool commands_known_ = false;
+  double command_left_radps_ = 0.0, command_right_radps_ = 0.0;
   double omega_left_radps_ = 0.0, omega_right_radps_ = 0.0;  // sprocket, after the lag
   double travel_left_m_ = 0.0, travel_right_m_ = 0.0;        // sprocket surface travel
   int64_t count_left_ = 0, count_right_ = 0;

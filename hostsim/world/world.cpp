@@ -27,9 +27,21 @@ void World::step() {
   history_[ticks_ % history_.size()] = current_state();
   double cos_heading, sin_heading;
   tank_.heading_trig(cos_heading, sin_heading);
+  if (obstacles_.clearance_lower_bound_m(tank_.pose(), cos_heading, sin_heading, tank_.footprint()) >
+      min_clearance_m_) {
+    clearance_known_ = false;  // neither a new minimum nor a contact
+    return;
+  }
   clearance_m_ = obstacles_.clearance_m(tank_.pose(), cos_heading, sin_heading, tank_.footprint());
+  clearance_known_ = true;
   min_clearance_m_ = std::min(min_clearance_m_, clearance_m_);
   if (clearance_m_ <= 0.0 && !first_collision_ns_) first_collision_ns_ = time_ns();
+}
+
+double World::exact_clearance_m() const {
+  double cos_heading, sin_heading;
+  tank_.heading_trig(cos_heading, sin_heading);
+  return obstacles_.clearance_m(tank_.pose(), cos_heading, sin_heading, tank_.footprint());
 }
 
 void World::outside_history(int64_t t_ns, int64_t oldest_ns, int64_t now_ns) {

@@ -106,7 +106,13 @@ class World final : public WorldView {
   const Obstacles& obstacles() const { return obstacles_; }
   // Footprint clearance to the nearest obstacle now, and its minimum so far
   // (+inf without obstacles); a collision is a clearance ≤ 0.
-  double clearance_m() const { return clearance_m_; }
+  double clearance_m() const {
+    if (!clearance_known_) {
+      clearance_m_ = exact_clearance_m();
+      clearance_known_ = true;
+    }
+    return clearance_m_;
+  }
   double min_clearance_m() const { return min_clearance_m_; }
   bool collided() const { return min_clearance_m_ <= 0.0; }
   // Time of the first contact, if any.
@@ -130,7 +136,12 @@ class World final : public WorldView {
   int64_t tick_ns_;
   uint64_t ticks_ = 0;
   std::vector<VehicleState> history_;  // ring indexed by tick
-  double clearance_m_;
+  double exact_clearance_m() const;
+
+  // A tick's clearance is worked out when asked for or when it may be a new
+  // minimum (its lower bound is not above the minimum so far).
+  mutable double clearance_m_;
+  mutable bool clearance_known_ = true;
   double min_clearance_m_;
   std::optional<int64_t> first_collision_ns_;
 };

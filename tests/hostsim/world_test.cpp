@@ -2,6 +2,7 @@
 // and its collision record.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 
 #include "hostsim/world/world.hpp"
@@ -60,4 +61,34 @@ TEST(HostsimWorld, RecordsMinimumClearanceAndFirstCollision) {
   ASSERT_TRUE(world.first_collision_ns());
   // Contact when the front (0.3 m ahead) reaches 1 − 0.127: x = 0.573 m at 0.5 m/s.
   EXPECT_NEAR(static_cast<double>(*world.first_collision_ns()) / w::kNsPerS, 0.573 / 0.5, 0.0011);
+}
+
+// The clearance of a tick that cannot be a new minimum is worked out only when
+// asked for: it is the same figure, and the minimum is the minimum of them all.
+TEST(HostsimWorld, ClearanceAskedForLateIsTheTicksClearance) {
+  w::Obstacles o;
+  o.cylinders = {{{2.0, 0.6}, 0.2}, {{-1.5, -1.0}, 0.3}, {{0.5, 2.5}, 0.127}};
+  w::TankParams p;  // drift and slip: curved paths, the heading changing every tick
+  w::World world(p, {0.0, 0.0, 0.3}, o);
+  double min_seen = world.clearance_m();
+  for (int i = 0; i < 20'000; ++i) {
+    // Turns of either sense, straight runs and reversing, passing the cylinders.
+    const int phase = (i / 1500) % 4;
+    if (i % 1500 == 0) {
+      world.set_duties(phase == 0   ? w::PwmDuties{1, 0, 0.6, 0}
+                       : phase == 1 ? w::PwmDuties{0.5, 0, 1, 0}
+                       : phase == 2 ? w::PwmDuties{0.9, 0, 0.9, 0}
+                                    : w::PwmDuties{0, 0.8, 0, 0.6});
+    }
+    world.step();
+    double c, s;
+    world.tank().heading_trig(c, s);
+    const double exact = o.clearance_m(world.tank().pose(), c, s, world.tank().footprint());
+    min_seen = std::min(min_seen, exact);
+    if (i % 7 == 0 || i % 1000 > 990) {
+      ASSERT_EQ(world.clearance_m(), exact) << "tick " << i;
+    }
+    ASSERT_EQ(world.min_clearance_m(), min_seen) << "tick " << i;
+  }
+  EXPECT_LT(world.min_clearance_m(), 0.5);  // it came near
 }
