@@ -84,7 +84,15 @@ TscScale calibrate_tsc() {
 uint32_t tsc_us() {
   const uint64_t ticks = __rdtsc() - g_tsc.origin_tsc;
   const auto us = static_cast<uint64_t>((static_cast<unsigned __int128>(ticks) * g_tsc.us_per_tick_q32) >> 32);
-  return static_cast<uint32_t>(g_tsc.origin_us + us);
+  const auto now = static_cast<uint32_t>(g_tsc.origin_us + us);
+  // The counters of two processors may differ by a little: a thread moved to
+  // one that lags must not see time run back (a slot would last 2^32 - 1 us).
+  thread_local bool read_before = false;
+  thread_local uint32_t last = 0;
+  if (read_before && static_cast<int32_t>(now - last) < 0) return last;
+  read_before = true;
+  last = now;
+  return now;
 }
 #endif
 
