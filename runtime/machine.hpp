@@ -276,14 +276,14 @@ class PolledMachine : public MachineCore<D, S> {
   void fire_first(uint8_t now, std::index_sequence<I...>) {
     (void)(try_rule<I>(now) || ...);
   }
+  // (Plain ifs on the table's constants: the optimiser folds them, and GCC 12
+  // cannot evaluate a member pointer's comparison as a constant under UBSan.)
   template <size_t I>
   bool try_rule(uint8_t now) {
-    constexpr const Rule<D, S>& rule = D::kTable[I];
+    const Rule<D, S>& rule = D::kTable[I];
     if (static_cast<uint8_t>(rule.from) != now) return false;
-    if constexpr (rule.when != nullptr) {
-      if (!(self().*rule.when)()) return false;
-    }
-    if constexpr (rule.then != nullptr) (self().*rule.then)();
+    if (rule.when != nullptr && !(self().*rule.when)()) return false;
+    if (rule.then != nullptr) (self().*rule.then)();
     this->fire_index(I);
     return true;
   }
