@@ -53,6 +53,10 @@ Urg04lx::Urg04lx(const LrfParams& p, const world::WorldView& world, world::Rng n
       fault_ns_(std::llround(p.fault.at_s * 1e9)) {
   cur_.fill(kCodeNotMeasurable);
   last_.fill(kCodeNotMeasurable);
+  for (int s = 0; s <= kMaxStep + 1; ++s) {
+    // 100 ms / 1024 = 97656.25 ns: exact in quarter nanoseconds, rounded to the ns.
+    step_offset_ns_[static_cast<size_t>(s)] = (static_cast<int64_t>(s) * kRevolutionNs * 4 / kStepsPerRev + 2) / 4;
+  }
   for (int s = 0; s <= kMaxStep; ++s) {
     alpha_[static_cast<size_t>(s)] = step_bearing_rad(s);
     cos_alpha_[static_cast<size_t>(s)] = std::cos(step_bearing_rad(s));
@@ -69,8 +73,7 @@ int64_t Urg04lx::rev_start_ns(int64_t rev) const {
 }
 
 int64_t Urg04lx::step_time_ns(int64_t rev, int step) const {
-  // 100 ms / 1024 = 97656.25 ns: exact in quarter nanoseconds, rounded to the ns.
-  return rev_start_ns(rev) + (static_cast<int64_t>(step) * kRevolutionNs * 4 / kStepsPerRev + 2) / 4;
+  return rev_start_ns(rev) + step_offset_ns_[static_cast<size_t>(step)];
 }
 
 int64_t Urg04lx::stream_ready_ns() const {
@@ -148,12 +151,16 @@ inline double Urg04lx::follow_anchor(double heading_rad) {
     d += 2.0 * std::numbers::pi;
   }
   if (d != 0.0 && !(std::abs(d) < kAnchorSpanRad)) {
-    anchor_heading_rad_ = heading_rad;
-    anchor_cos_ = std::cos(heading_rad);
-    anchor_sin_ = std::sin(heading_rad);
+    move_anchor(heading_rad);
     return 0.0;
   }
   return d;
+}
+
+void Urg04lx::move_anchor(double heading_rad) {
+  anchor_heading_rad_ = heading_rad;
+  anchor_cos_ = std::cos(heading_rad);
+  anchor_sin_ = std::sin(heading_rad);
 }
 
 inline void Urg04lx::rotate_anchor(double d, double& c, double& s) const {
@@ -184,14 +191,10 @@ inline bool Urg04lx::misses_every_cylinder(int step, double heading_rad) const {
   return true;
 }
 
-inline uint32_t Urg04lx::measure(int step, int64_t t_ns) {
+// Inlined into measure_until: it runs for every step, mostly to the first return.
+[[gnu::always_inline]] inline uint32_t Urg04lx::measure(int step, int64_t t_ns) {
   if (step < kFirstStep || step > kLastStep || t_ns < 0) return kCodeNotMeasurable;
-  double ch, sh;
-  if (world_fast_ == nullptr) {
-    const world::Pose pose = world_.state_at(t_ns).pose;
-    heading_trig(pose.heading_rad, ch, sh);
-    return range_along(step, pose, ch, sh);
-  }
+  if (world_fast_ == nullptr) return measure_in_view(step, t_ns);
   if (!motion_.covers(t_ns)) follow_motion(t_ns);
   if (reach_ == Reach::None) return kCodeNoReturn;
   if (reach_ == Reach::Unsure) {
@@ -201,6 +204,18 @@ inline uint32_t Urg04lx::measure(int step, int64_t t_ns) {
   const double heading = motion_.heading_at(t_ns);
   const double d = follow_anchor(heading);
   if (misses_every_cylinder(step, heading)) return kCodeNoReturn;
+  return cast_in_motion(step, t_ns, d);
+}
+
+uint32_t Urg04lx::measure_in_view(int step, int64_t t_ns) {
+  const world::Pose pose = world_.state_at(t_ns).pose;
+  double ch, sh;
+  heading_trig(pose.heading_rad, ch, sh);
+  return range_along(step, pose, ch, sh);
+}
+
+uint32_t Urg04lx::cast_in_motion(int step, int64_t t_ns, double d) {
+  double ch, sh;
   rotate_anchor(d, ch, sh);
   return range_along(step, motion_.pose_at(t_ns), ch, sh);
 }
@@ -345,32 +360,54 @@ void Urg04lx::send_scan(int64_t t_ns) {
   st.next_rev += st.interval + 1;
 }
 
+namespace {
+
+// The lines of scip::append_data_block written from p on: the values of steps
+// start, start + cluster, .. end in kChars characters of 6 bits each, 64
+// characters to a line, then its sum and LF. Returns the end.
+template <int kChars, class Value>
+char* write_data_lines(char* p, int start, int end, int cluster, const Value& value_at) {
+  unsigned total = 0;  // of the line so far
+  size_t chars = 0;
+  const auto end_line = [&] {
+    *p++ = static_cast<char>((total & 0x3F) + 0x30);
+    *p++ = '\n';
+    total = 0;
+    chars = 0;
+  };
+  for (int s = start; s <= end; s += cluster) {
+    const uint32_t v = value_at(s);
+    char group[kChars];
+    for (int i = 0; i < kChars; ++i) group[i] = static_cast<char>(((v >> (6 * (kChars - 1 - i))) & 0x3F) + 0x30);
+    if (chars + kChars < scip::kBlockChars) {  // the group ends inside the line
+      for (int i = 0; i < kChars; ++i) {
+        p[i] = group[i];
+        total += static_cast<uint8_t>(group[i]);
+      }
+      p += kChars;
+      chars += kChars;
+      continue;
+    }
+    for (int i = 0; i < kChars; ++i) {
+      *p++ = group[i];
+      total += static_cast<uint8_t>(group[i]);
+      if (++chars == scip::kBlockChars) end_line();
+    }
+  }
+  if (chars > 0) end_line();
+  return p;
+}
+
+}  // namespace
+
 void Urg04lx::append_range_block(std::string& out, const std::array<uint32_t, kMaxStep + 1>& values, int start,
                                  int end, int cluster, bool three_chars) {
   const int chars = three_chars ? 3 : 2;
   const uint32_t cap = three_chars ? (1u << 18) - 1 : (1u << 12) - 1;
-  // The lines of scip::append_data_block, written in place with their sums.
-  const auto data_chars = static_cast<size_t>(((end - start) / cluster + 1) * chars);
-  const size_t lines = (data_chars + scip::kBlockChars - 1) / scip::kBlockChars;
-  const size_t at = out.size();
-  out.resize(at + data_chars + 2 * lines);
-  char* p = out.data() + at;
-  unsigned line_total = 0;
-  size_t line_chars = 0;
-  const auto put = [&](char c) {
-    *p++ = c;
-    line_total += static_cast<uint8_t>(c);
-    if (++line_chars == scip::kBlockChars) {
-      *p++ = static_cast<char>((line_total & 0x3F) + 0x30);
-      *p++ = '\n';
-      line_total = 0;
-      line_chars = 0;
-    }
-  };
-  for (int s = start; s <= end; s += cluster) {
+  // A cluster reports its smallest range, errors excluded; all errors: the first code.
+  const auto reported = [&](int s) {
     uint32_t best = values[static_cast<size_t>(s)];
     if (cluster > 1) {
-      // A cluster reports its smallest range, errors excluded; all errors: the first code.
       bool have_range = false;
       for (int i = s; i < std::min(s + cluster, end + 1); ++i) {
         const uint32_t v = values[static_cast<size_t>(i)];
@@ -381,22 +418,16 @@ void Urg04lx::append_range_block(std::string& out, const std::array<uint32_t, kM
       }
       if (!have_range) best = values[static_cast<size_t>(s)];
     }
-    const uint32_t v = std::min(best, cap);
-    if (line_chars + static_cast<size_t>(chars) < scip::kBlockChars) {  // the group ends inside the line
-      for (int i = chars - 1; i >= 0; --i) {
-        const auto c = static_cast<char>(((v >> (6 * i)) & 0x3F) + 0x30);
-        *p++ = c;
-        line_total += static_cast<uint8_t>(c);
-      }
-      line_chars += static_cast<size_t>(chars);
-      continue;
-    }
-    for (int i = chars - 1; i >= 0; --i) put(static_cast<char>(((v >> (6 * i)) & 0x3F) + 0x30));
-  }
-  if (line_chars > 0) {
-    *p++ = static_cast<char>((line_total & 0x3F) + 0x30);
-    *p++ = '\n';
-  }
+    return std::min(best, cap);
+  };
+  const auto data_chars = static_cast<size_t>(((end - start) / cluster + 1) * chars);
+  const size_t lines = (data_chars + scip::kBlockChars - 1) / scip::kBlockChars;
+  const size_t at = out.size();
+  out.resize(at + data_chars + 2 * lines);
+  char* const first = out.data() + at;
+  char* const last = three_chars ? write_data_lines<3>(first, start, end, cluster, reported)
+                                 : write_data_lines<2>(first, start, end, cluster, reported);
+  out.resize(at + static_cast<size_t>(last - first));
 }
 
 std::string Urg04lx::timestamp_line(int64_t t_ns) const {

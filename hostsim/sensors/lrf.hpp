@@ -121,11 +121,17 @@ class Urg04lx final : public SerialDevice {
   };
 
   int64_t rev_start_ns(int64_t rev) const;
+  // step_time_ns less the revolution's start, for steps 0 .. kMaxStep + 1 (the
+  // instant a stream that ends at kMaxStep is ready).
+  std::array<int64_t, kMaxStep + 2> step_offset_ns_{};
   int64_t step_time_ns(int64_t rev, int step) const;
   int64_t stream_ready_ns() const;
   void advance_to(int64_t t_ns);
   void measure_until(int64_t t_ns);
   uint32_t measure(int step, int64_t t_ns);
+  uint32_t measure_in_view(int step, int64_t t_ns);  // a world other than the simulation's
+  // A step that follow_anchor gave d for, its ray cast.
+  uint32_t cast_in_motion(int step, int64_t t_ns, double d);
   void end_revolution();
   void send_scan(int64_t t_ns);
   void execute(const std::string& line, int64_t t_ns);
@@ -167,6 +173,7 @@ class Urg04lx final : public SerialDevice {
   // too far), and the difference to it; the steps whose rays are not cast
   // move it too, so that the ones cast get the same figures.
   double follow_anchor(double heading_rad);
+  void move_anchor(double heading_rad);
   void rotate_anchor(double d, double& c, double& s) const;
   static constexpr double kAnchorSpanRad = 0.01;
   double anchor_heading_rad_ = 0.0, anchor_cos_ = 1.0, anchor_sin_ = 0.0;

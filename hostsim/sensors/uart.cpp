@@ -51,7 +51,8 @@ void UartTx::send(std::string_view bytes, int64_t t_ns) {
   if (run_count_ == 0) runs_.push_back({run_start_ns_, baud_, 0, 0});
   Run& r = runs_.back();
   const bool none_waiting = pending() == 0;
-  bytes_.insert(bytes_.end(), bytes.begin(), bytes.end());
+  const auto* first = reinterpret_cast<const uint8_t*>(bytes.data());
+  bytes_.insert(bytes_.end(), first, first + bytes.size());  // a copy of the bytes, not a conversion of each
   r.queued += bytes.size();
   run_count_ += bytes.size();
   line_free_ns_ = end_of(r, r.queued - 1);

@@ -461,3 +461,65 @@ TEST(HostsimLrf, SameSeedSameBytes) {
   EXPECT_EQ(run(3), run(3));
   EXPECT_NE(run(3), run(4));
 }
+
+namespace {
+
+// The simulation's world seen only through WorldView, so that the laser takes
+// its general path: every step's pose by state_at, every ray cast.
+class ViewOf final : public w::WorldView {
+ public:
+  explicit ViewOf(const w::World& world) : world_(world) {}
+  w::VehicleState state_at(int64_t t_ns) const override { return world_.state_at(t_ns); }
+  std::optional<double> cast_m(const w::Vector2d& origin, const w::Vector2d& dir, double max_range_m) const override {
+    return world_.cast_m(origin, dir, max_range_m);
+  }
+
+ private:
+  const w::World& world_;
+};
+
+}  // namespace
+
+// With the simulation's world the laser samples the tick's motion and leaves
+// uncast the rays that cannot meet a cylinder; it reads and sends exactly what
+// the general path does, noise and drop-outs included, while the vehicle turns
+// and drives among cylinders near and beyond its range.
+TEST(HostsimLrf, TheSimulationsWorldGivesTheSameScansAsTheGeneralPath) {
+  w::Obstacles o;
+  o.cylinders = {{{2.0, 0.5}, 0.127}, {{-1.0, 3.9}, 0.3}, {{4.3, -2.0}, 0.2}, {{0.3, -0.9}, 0.1}};
+  w::World world(w::TankParams{}, {0.0, 0.0, 0.2}, o);
+  const ViewOf view(world);
+  s::LrfParams p;
+  p.boots_in_scip2 = true;
+  p.baud = 750000;
+  p.mount_forward_m = 0.12;
+  s::Urg04lx fast(p, world, w::Rng::stream(3, "lrf"), w::Rng::stream(3, "lrf.fault"));
+  s::Urg04lx general(p, view, w::Rng::stream(3, "lrf"), w::Rng::stream(3, "lrf.fault"));
+  fast.receive("MD0000076801000\n", 0);
+  general.receive("MD0000076801000\n", 0);
+  std::vector<uint8_t> fast_bytes, general_bytes;
+  int revolutions = 0;
+  size_t ranges = 0;
+  for (int64_t ms = 0; ms < 12'000; ++ms) {
+    const int phase = static_cast<int>(ms / 1500) % 4;
+    if (ms % 1500 == 0) {
+      world.set_duties(phase == 0   ? w::PwmDuties{1, 0, 0.4, 0}
+                       : phase == 1 ? w::PwmDuties{0.8, 0, 0.8, 0}
+                       : phase == 2 ? w::PwmDuties{0, 0, 1, 0}
+                                    : w::PwmDuties{0, 0.7, 0, 0.9});
+    }
+    world.step();
+    fast.poll(world.time_ns(), fast_bytes);
+    general.poll(world.time_ns(), general_bytes);
+    ASSERT_EQ(fast.last_revolution_index(), general.last_revolution_index()) << "at " << ms << " ms";
+    if (fast.last_revolution_index() && *fast.last_revolution_index() >= revolutions) {
+      ASSERT_EQ(fast.last_revolution(), general.last_revolution()) << "revolution " << revolutions;
+      for (const uint32_t v : fast.last_revolution()) ranges += v >= 20 ? 1 : 0;
+      ++revolutions;
+    }
+  }
+  EXPECT_EQ(fast_bytes, general_bytes);
+  EXPECT_GT(revolutions, 100);
+  EXPECT_GT(ranges, 2000u);
+  EXPECT_GT(fast.scans_sent(), 100u);
+}
