@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <deque>
 #include <stdexcept>
 #include <utility>
 
@@ -11,13 +10,37 @@
 
 namespace ugv::hostsim::bus {
 
+// A node's transmit FIFO: as many slots as it has mailboxes, used as a ring.
+class CanBus::Mailboxes {
+ public:
+  explicit Mailboxes(size_t capacity) : slots_(capacity) {}
+  bool empty() const { return count_ == 0; }
+  size_t size() const { return count_; }
+  const Loaded& front() const { return slots_[head_]; }
+  void push_back(const Loaded& l) {  // size() < capacity
+    size_t at = head_ + count_;
+    if (at >= slots_.size()) at -= slots_.size();
+    slots_[at] = l;
+    ++count_;
+  }
+  void pop_front() {  // !empty()
+    if (++head_ == slots_.size()) head_ = 0;
+    --count_;
+  }
+
+ private:
+  std::vector<Loaded> slots_;
+  size_t head_ = 0;
+  size_t count_ = 0;
+};
+
 struct CanBus::Node {
   CanBus* bus;
   int index;
   std::string name;
   Receiver rx;
   size_t mailboxes;
-  std::deque<Loaded> fifo;  // front: the head, or the frame on the wire
+  Mailboxes fifo;  // front: the head, or the frame on the wire
   NodeStats stats;
 };
 
@@ -54,7 +77,7 @@ CanBus::~CanBus() = default;
 int CanBus::attach(std::string name, Receiver rx, size_t mailboxes) {
   if (in_callback_) throw std::logic_error("CanBus: attach() from inside a bus callback");
   if (mailboxes == 0) throw std::invalid_argument("CanBus: node '" + name + "' needs at least one mailbox");
-  auto node = std::make_unique<Node>();
+  auto node = std::make_unique<Node>(Node{this, 0, {}, {}, mailboxes, Mailboxes(mailboxes), {}});
   node->bus = this;
   node->index = static_cast<int>(nodes_.size());
   node->stats.name = name;

@@ -155,6 +155,7 @@ class CanBus {
     can::CanFrame frame;
     int64_t loaded_ns;
   };
+  class Mailboxes;
   struct Node;
   struct OnWire {
     int node;
