@@ -140,6 +140,34 @@ void Urg04lx::advance_to(int64_t t_ns) {
 void Urg04lx::follow_motion(int64_t t_ns) {
   motion_ = world_fast_->motion_at(t_ns);
   if (!cones_hold(motion_)) aim_cones(motion_.from);
+  // The tick's headings are its first one turned by at most |dheading|.
+  const double first = motion_.from.heading_rad;
+  const double turn = std::abs(motion_.dheading_rad);
+  const auto wrapped = [](double a) {
+    while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
+    while (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
+    return a;
+  };
+  anchor_holds_for_tick_ = std::abs(wrapped(first - anchor_heading_rad_)) + turn < kAnchorSpanRad - 1e-9;
+  for (Cone& c : cones_) {
+    c.tick_offset_rad = wrapped(first - c.bearing_rad);
+    c.tick_half_width_rad = c.half_width_rad + turn + 1e-9;
+  }
+}
+
+inline bool Urg04lx::misses_all_tick(int step) const {
+  if (!anchor_holds_for_tick_ || casts_all_) return false;
+  const double alpha = alpha_[static_cast<size_t>(step)];
+  for (const Cone& c : cones_) {
+    double off = c.tick_offset_rad + alpha;
+    if (off > std::numbers::pi) {
+      off -= 2.0 * std::numbers::pi;
+    } else if (off < -std::numbers::pi) {
+      off += 2.0 * std::numbers::pi;
+    }
+    if (!(std::abs(off) > c.tick_half_width_rad)) return false;
+  }
+  return true;
 }
 
 inline double Urg04lx::follow_anchor(double heading_rad) {
@@ -197,6 +225,7 @@ inline bool Urg04lx::misses_every_cylinder(int step, double heading_rad) const {
   if (world_fast_ == nullptr) return measure_in_view(step, t_ns);
   if (!motion_.covers(t_ns)) follow_motion(t_ns);
   if (reach_ == Reach::None) return kCodeNoReturn;
+  if (reach_ == Reach::Some && misses_all_tick(step)) return kCodeNoReturn;
   if (reach_ == Reach::Unsure) {
     const world::Pose pose = motion_.pose_at(t_ns);
     if (all_out_of_reach(pose.x_m, pose.y_m)) return kCodeNoReturn;

@@ -193,7 +193,16 @@ class Urg04lx final : public SerialDevice {
   struct Cone {
     double bearing_rad;
     double half_width_rad;  // negative: out of range; above π: around the vehicle
+    // For the current tick: its first heading less the bearing, and the half
+    // width widened by the tick's turn (every heading of the tick is within it).
+    double tick_offset_rad = 0.0;
+    double tick_half_width_rad = 0.0;
   };
+  // Over the current tick no step can move the anchor, and the ray of `step`
+  // misses every cone whatever its heading within the tick: it reads no return
+  // and follow_anchor would do nothing.
+  bool misses_all_tick(int step) const;
+  bool anchor_holds_for_tick_ = false;
   static constexpr double kConeSlackM = 0.02;
   world::TickMotion motion_{};
   bool cones_valid_ = false;
