@@ -10,8 +10,11 @@ namespace ugv::hostsim::world {
 World::World(const TankParams& tank, const Pose& start, Obstacles obstacles, int64_t tick_ns, double history_s)
     : tank_(tank, start), obstacles_(std::move(obstacles)), tick_ns_(tick_ns) {
   if (tick_ns <= 0) throw std::invalid_argument("world: tick must be positive");
-  const auto entries = static_cast<size_t>(std::ceil(history_s * kNsPerS / static_cast<double>(tick_ns))) + 2;
-  history_.assign(entries, current_state());
+  history_ticks_ = static_cast<size_t>(std::ceil(history_s * kNsPerS / static_cast<double>(tick_ns))) + 2;
+  size_t ring = 1;
+  while (ring < history_ticks_) ring *= 2;
+  history_.assign(ring, current_state());
+  history_mask_ = ring - 1;
   clearance_m_ = obstacles_.clearance_m(tank_.pose(), tank_.footprint());
   min_clearance_m_ = clearance_m_;
   if (clearance_m_ <= 0.0) first_collision_ns_ = 0;
@@ -24,7 +27,7 @@ VehicleState World::current_state() const {
 void World::step() {
   tank_.step(static_cast<double>(tick_ns_) / kNsPerS);
   ++ticks_;
-  history_[ticks_ % history_.size()] = current_state();
+  history_[ticks_ & history_mask_] = current_state();
   double cos_heading, sin_heading;
   tank_.heading_trig(cos_heading, sin_heading);
   if (obstacles_.clearance_lower_bound_m(tank_.pose(), cos_heading, sin_heading, tank_.footprint()) >

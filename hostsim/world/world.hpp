@@ -121,11 +121,11 @@ class World final : public WorldView {
  private:
   VehicleState current_state() const;
   [[noreturn]] static void outside_history(int64_t t_ns, int64_t oldest_ns, int64_t now_ns);
-  const VehicleState& history(uint64_t tick) const { return history_[tick % history_.size()]; }
+  const VehicleState& history(uint64_t tick) const { return history_[tick & history_mask_]; }
   // The tick that contains t_ns, after checking that t_ns is in the history.
   uint64_t tick_at(int64_t t_ns) const {
     const int64_t now = time_ns();
-    const int64_t oldest = std::max<int64_t>(0, now - static_cast<int64_t>(history_.size() - 2) * tick_ns_);
+    const int64_t oldest = std::max<int64_t>(0, now - static_cast<int64_t>(history_ticks_ - 2) * tick_ns_);
     if (t_ns > now || t_ns < oldest) outside_history(t_ns, oldest, now);
     // The 1 ms tick of every simulation: a division by a constant (a multiply).
     return static_cast<uint64_t>(tick_ns_ == kNsPerMs ? t_ns / kNsPerMs : t_ns / tick_ns_);
@@ -135,7 +135,11 @@ class World final : public WorldView {
   Obstacles obstacles_;
   int64_t tick_ns_;
   uint64_t ticks_ = 0;
-  std::vector<VehicleState> history_;  // ring indexed by tick
+  // Ring indexed by tick, a power of two long (a mask, not a division, finds
+  // an entry); the states of the last history_ticks_ ticks are the history.
+  std::vector<VehicleState> history_;
+  uint64_t history_mask_;
+  size_t history_ticks_;
   double exact_clearance_m() const;
 
   // A tick's clearance is worked out when asked for or when it may be a new
