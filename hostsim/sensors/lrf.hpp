@@ -189,7 +189,9 @@ class Urg04lx final : public SerialDevice {
   void aim_cones(const world::Pose& at);
   bool cones_hold(const world::TickMotion& m) const;
   bool misses_every_cylinder(int step, double heading_rad) const;
-  enum class Reach { None, Some, Unsure };  // of all_out_of_reach's cylinders, near cone_origin_
+  // all_out_of_reach near (cone_x_m_, cone_y_m_): true everywhere, false
+  // everywhere, or to be worked out at each step.
+  enum class Reach { None, Some, Unsure };
   struct Cone {
     double bearing_rad;
     double half_width_rad;  // negative: out of range; above π: around the vehicle
@@ -198,9 +200,9 @@ class Urg04lx final : public SerialDevice {
     double tick_offset_rad = 0.0;
     double tick_half_width_rad = 0.0;
   };
-  // Over the current tick no step can move the anchor, and the ray of `step`
-  // misses every cone whatever its heading within the tick: it reads no return
-  // and follow_anchor would do nothing.
+  // No step of the current tick can move the anchor, and the ray of `step`
+  // misses every cone at any heading of the tick: it reads no return, and
+  // follow_anchor would change nothing.
   bool misses_all_tick(int step) const;
   bool anchor_holds_for_tick_ = false;
   static constexpr double kConeSlackM = 0.02;
