@@ -98,6 +98,8 @@ class CandumpWriter {
   uint64_t lines_written() const { return lines_; }
 
  private:
+  void check_channel_once(const can::CanFrame& frame);
+
   static constexpr size_t kFileBufferBytes = 64 * 1024;
   std::unique_ptr<char[]> file_buffer_;  // the file's stream buffer; outlives file_
   std::ofstream file_;
@@ -106,8 +108,6 @@ class CandumpWriter {
   std::string channel_;
   int64_t epoch_offset_ns_;
   uint64_t lines_ = 0;
-  void check_channel_once(const can::CanFrame& frame);
-
   bool channel_checked_ = false;
   CandumpSeconds seconds_;
   std::string line_;  // the formatted lines of one write to the stream
