@@ -121,11 +121,17 @@ class Urg04lx final : public SerialDevice {
   };
 
   int64_t rev_start_ns(int64_t rev) const;
+  // step_time_ns less the revolution's start, for steps 0 .. kMaxStep + 1 (the
+  // instant a stream that ends at kMaxStep is ready).
+  std::array<int64_t, kMaxStep + 2> step_offset_ns_{};
   int64_t step_time_ns(int64_t rev, int step) const;
   int64_t stream_ready_ns() const;
   void advance_to(int64_t t_ns);
   void measure_until(int64_t t_ns);
   uint32_t measure(int step, int64_t t_ns);
+  uint32_t measure_in_view(int step, int64_t t_ns);  // a world other than the simulation's
+  // A step that follow_anchor gave d for, its ray cast.
+  uint32_t cast_in_motion(int step, int64_t t_ns, double d);
   void end_revolution();
   void send_scan(int64_t t_ns);
   void execute(const std::string& line, int64_t t_ns);
@@ -167,6 +173,7 @@ class Urg04lx final : public SerialDevice {
   // too far), and the difference to it; the steps whose rays are not cast
   // move it too, so that the ones cast get the same figures.
   double follow_anchor(double heading_rad);
+  void move_anchor(double heading_rad);
   void rotate_anchor(double d, double& c, double& s) const;
   static constexpr double kAnchorSpanRad = 0.01;
   double anchor_heading_rad_ = 0.0, anchor_cos_ = 1.0, anchor_sin_ = 0.0;
@@ -182,11 +189,22 @@ class Urg04lx final : public SerialDevice {
   void aim_cones(const world::Pose& at);
   bool cones_hold(const world::TickMotion& m) const;
   bool misses_every_cylinder(int step, double heading_rad) const;
-  enum class Reach { None, Some, Unsure };  // of all_out_of_reach's cylinders, near cone_origin_
+  // all_out_of_reach near (cone_x_m_, cone_y_m_): true everywhere, false
+  // everywhere, or to be worked out at each step.
+  enum class Reach { None, Some, Unsure };
   struct Cone {
     double bearing_rad;
     double half_width_rad;  // negative: out of range; above π: around the vehicle
+    // For the current tick: its first heading less the bearing, and the half
+    // width widened by the tick's turn (every heading of the tick is within it).
+    double tick_offset_rad = 0.0;
+    double tick_half_width_rad = 0.0;
   };
+  // No step of the current tick can move the anchor, and the ray of `step`
+  // misses every cone at any heading of the tick: it reads no return, and
+  // follow_anchor would change nothing.
+  bool misses_all_tick(int step) const;
+  bool anchor_holds_for_tick_ = false;
   static constexpr double kConeSlackM = 0.02;
   world::TickMotion motion_{};
   bool cones_valid_ = false;
