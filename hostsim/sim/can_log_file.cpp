@@ -1,5 +1,10 @@
 #include "hostsim/sim/can_log_file.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -7,9 +12,17 @@ namespace ugv::hostsim::sim {
 
 CanLogFile::CanLogFile(const std::string& path, std::string channel, size_t chunk_frames)
     : path_(path),
-      writer_(path, std::move(channel)),
+      channel_(std::move(channel)),
       filling_(chunk_frames < 1 ? 1 : chunk_frames),
-      writing_(filling_.size()) {}
+      writing_(filling_.size()) {
+  // A file that cannot be created is named here. Truncating the log an earlier
+  // run left (megabytes in the page cache) takes the kernel about a
+  // millisecond: the thread does it, opening the file, while the run starts.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) throw std::runtime_error("cannot open candump file '" + path + "' for writing: " + std::strerror(errno));
+  ::close(fd);
+  thread_ = std::thread(&CanLogFile::write_loop, this);
+}
 
 CanLogFile::~CanLogFile() {
   try {
@@ -20,7 +33,14 @@ CanLogFile::~CanLogFile() {
 }
 
 void CanLogFile::write_loop() {
+  std::string open_error;
+  try {
+    writer_.emplace(path_, channel_);
+  } catch (const std::exception& e) {
+    open_error = e.what();
+  }
   std::unique_lock<std::mutex> lock(mutex_);
+  if (error_.empty()) error_ = std::move(open_error);
   for (;;) {
     cv_.wait(lock, [this] { return job_ != 0 || stop_; });
     if (job_ == 0) break;  // stopped with nothing left
@@ -30,7 +50,7 @@ void CanLogFile::write_loop() {
     std::string error;
     if (!failed) {
       try {
-        writer_.write(writing_.data(), n);
+        writer_->write(writing_.data(), n);
       } catch (const std::exception& e) {
         error = e.what();
       }
@@ -41,8 +61,9 @@ void CanLogFile::write_loop() {
     cv_.notify_all();
   }
   lock.unlock();
+  if (!writer_) return;
   try {
-    writer_.flush();
+    writer_->flush();
   } catch (const std::exception& e) {
     lock.lock();
     if (error_.empty()) error_ = e.what();
@@ -51,7 +72,6 @@ void CanLogFile::write_loop() {
 
 void CanLogFile::hand_over() {
   if (filled_ == 0) return;
-  if (!thread_.joinable()) thread_ = std::thread(&CanLogFile::write_loop, this);
   {
     std::unique_lock<std::mutex> lock(mutex_);
     cv_.wait(lock, [this] { return job_ == 0; });  // writing_ is free again
@@ -79,12 +99,6 @@ void CanLogFile::close() {
     }
     cv_.notify_all();
     thread_.join();
-  } else {
-    try {
-      writer_.flush();
-    } catch (const std::exception& e) {
-      error_ = e.what();
-    }
   }
   if (error.empty() && !error_.empty()) error = "cannot write " + path_ + ": " + error_;
   if (!error.empty()) throw std::runtime_error(error);

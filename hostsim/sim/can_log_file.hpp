@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -43,7 +44,8 @@ class CanLogFile {
   void write_loop();
 
   std::string path_;
-  bus::CandumpWriter writer_;  // the thread's, once started
+  std::string channel_;
+  std::optional<bus::CandumpWriter> writer_;  // opened by the thread, used by it alone
   std::vector<bus::CandumpFrame> filling_, writing_;
   size_t filled_ = 0;
   std::thread thread_;

@@ -63,6 +63,27 @@ TEST(CanLogFile, TheDestructorWritesWhatIsLeft) {
   std::filesystem::remove(path);
 }
 
+// The file an earlier run left is truncated (by the writer thread): nothing of
+// it survives past the new lines, with no frame at all or with one.
+TEST(CanLogFile, TheLogOfAnEarlierRunIsReplaced) {
+  const auto path = temp_file("replaced.log");
+  for (int frames = 0; frames <= 1; ++frames) {
+    {
+      std::ofstream old(path, std::ios::binary);
+      old << std::string(100'000, 'x');
+    }
+    {
+      sim::CanLogFile file(path.string());
+      if (frames == 1) file.add(2'000'000'000, frame_no(7));
+      file.close();
+    }
+    const std::string expected =
+        frames == 0 ? "" : ugv::hostsim::bus::format_candump_line(2'000'000'000, "can0", frame_no(7)) + "\n";
+    EXPECT_EQ(read_all(path), expected) << frames << " frames";
+  }
+  std::filesystem::remove(path);
+}
+
 TEST(CanLogFile, AFileThatCannotBeCreatedIsNamed) {
   const std::string missing = (temp_file("no_such_dir") / "can.log").string();
   try {
