@@ -6,6 +6,7 @@ bool CanRx::add_filter(uint16_t id, uint16_t mask) {
   if (filter_count_ == kMaxFilters) return false;
   filters_[filter_count_++] = IdFilter{static_cast<uint16_t>(id & kMaxStandardId),
                                        static_cast<uint16_t>(mask & kMaxStandardId)};
+  learned_id_ = kNoId;
   return true;
 }
 
@@ -14,6 +15,7 @@ bool CanRx::add_handler(uint16_t id, uint16_t mask, FrameHandler handler, void* 
   routes_[route_count_++] = Route{IdFilter{static_cast<uint16_t>(id & kMaxStandardId),
                                            static_cast<uint16_t>(mask & kMaxStandardId)},
                                   handler, context};
+  learned_id_ = kNoId;
   return true;
 }
 
@@ -33,19 +35,30 @@ void CanRx::on_item(const CanFrame& frame) {
     ++malformed_;
     return;
   }
-  if (!passes(frame.id)) {
+  if (frame.id != learned_id_) learn(frame.id);
+  if (!learned_passes_) {
     ++filtered_;
     return;
   }
   ++accepted_;
-  bool handled = false;
-  for (uint8_t i = 0; i < route_count_; ++i) {
-    if (routes_[i].match.matches(frame.id)) {
-      routes_[i].handler(routes_[i].context, frame);
-      handled = true;
-    }
+  if (learned_routes_ == 0) {
+    ++unhandled_;
+    return;
   }
-  if (!handled) ++unhandled_;
+  // Every matching handler, in the order they were added.
+  for (uint32_t m = learned_routes_; m != 0; m &= m - 1) {
+    const Route& r = routes_[__builtin_ctz(m)];
+    r.handler(r.context, frame);
+  }
+}
+
+void CanRx::learn(uint16_t frame_id) {
+  learned_id_ = frame_id;
+  learned_passes_ = passes(frame_id);
+  learned_routes_ = 0;
+  for (uint8_t i = 0; i < route_count_; ++i) {
+    if (routes_[i].match.matches(frame_id)) learned_routes_ = static_cast<uint16_t>(learned_routes_ | (1u << i));
+  }
 }
 
 void CanRx::on_release() {

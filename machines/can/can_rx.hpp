@@ -81,10 +81,21 @@ class CanRx final : public rt::EventMachine<CanRx, RxState, RxEdge, CanFrame> {
     void* context;
   };
 
+  // What the filters and routes answered for the last id taken: frames of one
+  // id come in runs (a scan is 147 scan_data frames), so most frames go to
+  // their handlers without either loop. Set up anew when a filter or a handler
+  // is added.
+  static constexpr uint16_t kNoId = 0xFFFF;  // above every valid id
+  void learn(uint16_t frame_id);
+
   IdFilter filters_[kMaxFilters]{};
   Route routes_[kMaxHandlers]{};
   uint8_t filter_count_ = 0;
   uint8_t route_count_ = 0;
+  uint16_t learned_id_ = kNoId;
+  bool learned_passes_ = false;
+  uint16_t learned_routes_ = 0;  // bit i: routes_[i] matches learned_id_
+  static_assert(kMaxHandlers <= 16, "learned_routes_ holds a bit per route");
   uint32_t silence_ticks_ = kDefaultSilenceTicks;
   uint32_t last_tick_ = 0;
   uint32_t accepted_ = 0;

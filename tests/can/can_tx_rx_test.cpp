@@ -202,6 +202,36 @@ UGV_TEST(CanRx, AcceptanceFiltersAsHardwareHasThem) {
   UGV_EXPECT_FALSE(rx.add_filter(0x7FF, 0x7FF));
 }
 
+// Runs of one id take the answer learned from its first frame; a filter or a
+// handler added between two frames of the run applies from the next frame.
+UGV_TEST(CanRx, ARunOfOneIdSeesHandlersAndFiltersAddedDuringIt) {
+  CanRx rx;
+  Recorder first, second;
+  rx.add_handler(0x301, CanRx::kExactId, &Recorder::on, &first);
+  rx.feed(frame(0x301, 0));
+  rx.feed(frame(0x301, 0));
+  rx.add_handler(0x300, 0x7FC, &Recorder::on, &second);
+  rx.feed(frame(0x301, 0));
+  UGV_EXPECT_EQ(first.count, 3);
+  UGV_EXPECT_EQ(second.count, 1);
+  rx.feed(frame(0x302, 0));  // another id: only the second route
+  rx.feed(frame(0x301, 0));  // and back
+  UGV_EXPECT_EQ(first.count, 4);
+  UGV_EXPECT_EQ(second.count, 3);
+  rx.add_filter(0x100, 0x7FF);  // from now only 0x100 passes
+  rx.feed(frame(0x301, 0));
+  UGV_EXPECT_EQ(first.count, 4);
+  UGV_EXPECT_EQ(rx.frames_filtered(), 1u);
+  UGV_EXPECT_EQ(rx.frames_accepted(), 5u);
+  // Sixteen routes of one id: every one of them called for every frame.
+  CanRx many;
+  Recorder each[CanRx::kMaxHandlers];
+  for (auto& r : each) UGV_EXPECT_TRUE(many.add_handler(0x123, CanRx::kExactId, &Recorder::on, &r));
+  many.feed(frame(0x123, 0));
+  many.feed(frame(0x123, 0));
+  for (auto& r : each) UGV_EXPECT_EQ(r.count, 2);
+}
+
 // Drained from a ring under a budget; silent after `silence_limit` ticks without a frame.
 UGV_TEST(CanRx, InboxBudgetAndSilence) {
   static rt::Ring<CanFrame, 8> ring;
