@@ -59,7 +59,9 @@ class TickLog final : public TickLogBase {
   TickLog() : TickLogBase(storage_, N) {}
 
  private:
-  TickRecord storage_[N]{};
+  // Written before read (at(i) takes i < size()), so left as it comes: a log
+  // sized for a whole mission costs memory only as records are written.
+  TickRecord storage_[N];
 };
 
 // The log trace_transition() writes to (nullptr: tracing goes nowhere).

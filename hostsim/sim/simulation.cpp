@@ -1,7 +1,5 @@
 #include "hostsim/sim/simulation.hpp"
 
-#include <sys/mman.h>
-
 #include <chrono>
 #include <cstdint>
 #include <cmath>
@@ -64,26 +62,18 @@ dead_reckoning::EncoderCounts read_encoders() {
   return c;
 }
 
-// The nodes' tick logs, 2.4 MB that their constructors clear, once per process
-// (the nodes are single instances too). Placed in memory advised for huge
-// pages: clearing it then takes two faults of 2 MB instead of some 600 of 4 kB,
-// which cost ~12 us each on a virtual machine (7 ms, the tenth of a run).
+// The nodes' tick logs, once per process (the nodes are single instances
+// too): 2.4 MB of static storage, of which a mission writes some 250 kB. Pages
+// are faulted in only as records are written (~12 us each on a virtual
+// machine; clearing the whole of it was 7 ms, and huge pages for it stalled
+// the start of a run for up to 8 ms while the kernel compacted memory).
 struct TickLogs {
   rt::TickLog<65536> master, compass, gps_lrf;
 };
 
 TickLogs& tick_logs() {
-  static TickLogs* const logs = [] {
-    constexpr size_t kHugePage = size_t{2} << 20;
-    const size_t bytes = (sizeof(TickLogs) + kHugePage - 1) / kHugePage * kHugePage;
-    void* const map = ::mmap(nullptr, bytes + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (map == MAP_FAILED) return new TickLogs;
-    void* const at =
-        reinterpret_cast<void*>((reinterpret_cast<uintptr_t>(map) + kHugePage - 1) & ~(kHugePage - 1));
-    ::madvise(at, bytes, MADV_HUGEPAGE);  // advice only: without huge pages, 4 kB ones
-    return new (at) TickLogs;
-  }();
-  return *logs;
+  static TickLogs logs;
+  return logs;
 }
 
 // The plant node of drive_frames: duties from plant_pwm, a watchdog for a
