@@ -13,6 +13,12 @@
 
 namespace ugv::hostsim::test {
 
+// Drives the world through four phases of 1.5 s in turn (the duties of each):
+// sets the next phase's duties when one begins, at tick `ms`.
+inline void drive_in_phases(world::World& w, int64_t ms, const world::PwmDuties (&phases)[4]) {
+  if (ms % 1500 == 0) w.set_duties(phases[(ms / 1500) % 4]);
+}
+
 // A vehicle moving at constant speed and turn rate from a start pose (or any
 // scripted state), among fixed obstacles.
 class ScriptedWorld final : public world::WorldView {

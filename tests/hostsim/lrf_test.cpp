@@ -500,14 +500,9 @@ TEST(HostsimLrf, TheSimulationsWorldGivesTheSameScansAsTheGeneralPath) {
   std::vector<uint8_t> fast_bytes, general_bytes;
   int revolutions = 0;
   size_t ranges = 0;
+  const w::PwmDuties phases[4] = {{1, 0, 0.4, 0}, {0.8, 0, 0.8, 0}, {0, 0, 1, 0}, {0, 0.7, 0, 0.9}};
   for (int64_t ms = 0; ms < 12'000; ++ms) {
-    const int phase = static_cast<int>(ms / 1500) % 4;
-    if (ms % 1500 == 0) {
-      world.set_duties(phase == 0   ? w::PwmDuties{1, 0, 0.4, 0}
-                       : phase == 1 ? w::PwmDuties{0.8, 0, 0.8, 0}
-                       : phase == 2 ? w::PwmDuties{0, 0, 1, 0}
-                                    : w::PwmDuties{0, 0.7, 0, 0.9});
-    }
+    ugv::hostsim::test::drive_in_phases(world, ms, phases);
     world.step();
     fast.poll(world.time_ns(), fast_bytes);
     general.poll(world.time_ns(), general_bytes);

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "hostsim/world/world.hpp"
+#include "tests/hostsim/hostsim_test_support.hpp"
 
 namespace w = ugv::hostsim::world;
 
@@ -71,15 +72,10 @@ TEST(HostsimWorld, ClearanceAskedForLateIsTheTicksClearance) {
   w::TankParams p;  // drift and slip: curved paths, the heading changing every tick
   w::World world(p, {0.0, 0.0, 0.3}, o);
   double min_seen = world.clearance_m();
+  // Turns of either sense, straight runs and reversing, passing the cylinders.
+  const w::PwmDuties phases[4] = {{1, 0, 0.6, 0}, {0.5, 0, 1, 0}, {0.9, 0, 0.9, 0}, {0, 0.8, 0, 0.6}};
   for (int i = 0; i < 20'000; ++i) {
-    // Turns of either sense, straight runs and reversing, passing the cylinders.
-    const int phase = (i / 1500) % 4;
-    if (i % 1500 == 0) {
-      world.set_duties(phase == 0   ? w::PwmDuties{1, 0, 0.6, 0}
-                       : phase == 1 ? w::PwmDuties{0.5, 0, 1, 0}
-                       : phase == 2 ? w::PwmDuties{0.9, 0, 0.9, 0}
-                                    : w::PwmDuties{0, 0.8, 0, 0.6});
-    }
+    ugv::hostsim::test::drive_in_phases(world, i, phases);
     world.step();
     double c, s;
     world.tank().heading_trig(c, s);
