@@ -8,8 +8,10 @@
 //   are a table of 2048 × 16 entries, computed at compile time.
 // - The CRC is linear: the header's register is kept as it would be after as
 //   many zero bytes as the payload has, and each payload byte adds its part
-//   (a table per position: 8 × 256 entries). The stuffing state (the last bit and its run of 1..4; a fifth equal bit makes a
-//   stuff bit, which begins the next run) by a table of 8 states × 256 bytes.
+//   (a table per position: 8 × 256 entries).
+// - Each payload byte advances the stuffing state (the last bit and its run of
+//   1..4; a fifth equal bit makes a stuff bit, which begins the next run) by a
+//   table of 8 states × 256 bytes.
 // - The 15 CRC bits are stuffed by the same table (8 bits) and one for 7 bits.
 // tests/hostsim/frame_bits_test.cpp checks it against can::count_frame_bits().
 #include <cstddef>

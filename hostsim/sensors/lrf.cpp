@@ -143,14 +143,9 @@ void Urg04lx::follow_motion(int64_t t_ns) {
   // The tick's headings are its first one turned by at most |dheading|.
   const double first = motion_.from.heading_rad;
   const double turn = std::abs(motion_.dheading_rad);
-  const auto wrapped = [](double a) {
-    while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
-    while (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
-    return a;
-  };
-  anchor_holds_for_tick_ = std::abs(wrapped(first - anchor_heading_rad_)) + turn < kAnchorSpanRad - 1e-9;
+  anchor_holds_for_tick_ = std::abs(world::wrap_pi(first - anchor_heading_rad_)) + turn < kAnchorSpanRad - 1e-9;
   for (Cone& c : cones_) {
-    c.tick_offset_rad = wrapped(first - c.bearing_rad);
+    c.tick_offset_rad = world::wrap_pi(first - c.bearing_rad);
     c.tick_half_width_rad = c.half_width_rad + turn + 1e-9;
   }
 }
@@ -159,25 +154,14 @@ inline bool Urg04lx::misses_all_tick(int step) const {
   if (!anchor_holds_for_tick_ || casts_all_) return false;
   const double alpha = alpha_[static_cast<size_t>(step)];
   for (const Cone& c : cones_) {
-    double off = c.tick_offset_rad + alpha;
-    if (off > std::numbers::pi) {
-      off -= 2.0 * std::numbers::pi;
-    } else if (off < -std::numbers::pi) {
-      off += 2.0 * std::numbers::pi;
-    }
-    if (!(std::abs(off) > c.tick_half_width_rad)) return false;
+    if (!(std::abs(world::wrap_pi(c.tick_offset_rad + alpha)) > c.tick_half_width_rad)) return false;
   }
   return true;
 }
 
 inline double Urg04lx::follow_anchor(double heading_rad) {
   // Headings are in [0, 2π): the difference to the anchor, the short way round.
-  double d = heading_rad - anchor_heading_rad_;
-  if (d > std::numbers::pi) {
-    d -= 2.0 * std::numbers::pi;
-  } else if (d <= -std::numbers::pi) {
-    d += 2.0 * std::numbers::pi;
-  }
+  const double d = world::wrap_pi(heading_rad - anchor_heading_rad_);
   if (d != 0.0 && !(std::abs(d) < kAnchorSpanRad)) {
     move_anchor(heading_rad);
     return 0.0;
@@ -211,10 +195,7 @@ inline bool Urg04lx::misses_every_cylinder(int step, double heading_rad) const {
   if (casts_all_) return false;
   const double bearing = heading_rad + alpha_[static_cast<size_t>(step)];
   for (const Cone& c : cones_) {
-    double off = bearing - c.bearing_rad;
-    while (off > std::numbers::pi) off -= 2.0 * std::numbers::pi;
-    while (off < -std::numbers::pi) off += 2.0 * std::numbers::pi;
-    if (!(std::abs(off) > c.half_width_rad)) return false;
+    if (!(std::abs(world::wrap_pi(bearing - c.bearing_rad)) > c.half_width_rad)) return false;
   }
   return true;
 }

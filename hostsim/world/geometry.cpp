@@ -77,12 +77,22 @@ double footprint_circle_clearance_m(const Pose& pose, const Footprint& f, const 
   return footprint_circle_clearance_m(pose, std::cos(pose.heading_rad), std::sin(pose.heading_rad), f, c);
 }
 
-double footprint_circle_clearance_m(const Pose& pose, double co, double si, const Footprint& f, const Circle& c) {
+namespace {
+// How far the circle's centre lies beyond the footprint's side lines, along
+// the body's x and y (negative inside the rectangle).
+struct BeyondSides {
+  double ex, ey;
+};
+BeyondSides beyond_sides(const Pose& pose, double co, double si, const Footprint& f, const Circle& c) {
   const Vector2d d = c.centre_m - pose.position();
   const double bx = co * d.x() + si * d.y();
   const double by = -si * d.x() + co * d.y();
-  const double ex = std::abs(bx) - 0.5 * f.length_m;
-  const double ey = std::abs(by) - 0.5 * f.width_m;
+  return {std::abs(bx) - 0.5 * f.length_m, std::abs(by) - 0.5 * f.width_m};
+}
+}  // namespace
+
+double footprint_circle_clearance_m(const Pose& pose, double co, double si, const Footprint& f, const Circle& c) {
+  const auto [ex, ey] = beyond_sides(pose, co, si, f, c);
   // Signed distance from the centre to the rectangle (negative inside);
   // hypot(x, 0) is |x| exactly (C Annex F), and beside a side one is 0.
   const double ox = std::max(ex, 0.0), oy = std::max(ey, 0.0);
@@ -107,13 +117,9 @@ double Obstacles::clearance_lower_bound_m(const Pose& pose, double co, double si
   if (!walls.empty()) return -std::numeric_limits<double>::infinity();
   double best = std::numeric_limits<double>::infinity();
   for (const Circle& c : cylinders) {
-    // As footprint_circle_clearance_m: the distance to the rectangle is at
-    // least max(ex, ey) outside it and exactly that inside.
-    const Vector2d d = c.centre_m - pose.position();
-    const double bx = co * d.x() + si * d.y();
-    const double by = -si * d.x() + co * d.y();
-    const double ex = std::abs(bx) - 0.5 * f.length_m;
-    const double ey = std::abs(by) - 0.5 * f.width_m;
+    // The distance to the rectangle is at least max(ex, ey) outside it and
+    // exactly that inside.
+    const auto [ex, ey] = beyond_sides(pose, co, si, f, c);
     best = std::min(best, std::max(ex, ey) - c.radius_m);
   }
   return best;
