@@ -37,6 +37,7 @@ add_compile_options(-ffile-prefix-map=${CMAKE_SOURCE_DIR}/=)
 include(cmake/ugv.cmake)
 
 add_subdirectory(runtime)
+add_subdirectory(msg)
 ugv_add_children(machines)
 ugv_add_children(nodes)
 add_subdirectory(boards)

@@ -16,6 +16,7 @@ ugv_component(ugv_runtime PORTABLE
     tests/runtime/ticklog_decode_test.cpp
   PORTABLE_TESTS
     tests/runtime/machine_test.cpp
+    tests/runtime/node_test.cpp
     tests/runtime/scheduler_test.cpp
     tests/runtime/rate_transition_test.cpp
     tests/runtime/ring_test.cpp

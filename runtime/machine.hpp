@@ -110,6 +110,9 @@ class MachineBase {
   uint32_t transitions_refused() const { return refused_count_; }
   // The edge fired by the most recent evaluation, or kNoEdge.
   uint8_t last_edge() const { return last_edge_; }
+  // The tick of the release under way (or the last one): for code a machine
+  // calls back during its release (CAN receive handlers).
+  uint32_t release_tick() const { return release_.tick; }
 
  protected:
   MachineBase(MachineType& type, const char* instance_name, uint8_t initial_state)

@@ -35,6 +35,9 @@ class RateTransition {
     buffers_[0].value = initial;
     buffers_[1].value = initial;
   }
+  // With the delay given (a port's buffer, whose slots are known when the node
+  // binds it: set_delay()).
+  explicit constexpr RateTransition(uint32_t delay_ticks) : delay_ticks_(delay_ticks) {}
 
   // Writer side, during the writer slot's release at `tick`.
   void write(uint32_t tick, const T& value) {
@@ -66,6 +69,7 @@ class RateTransition {
   }
 
   uint32_t delay_ticks() const { return delay_ticks_; }
+  void set_delay(uint32_t delay_ticks) { delay_ticks_ = delay_ticks; }
 
  private:
   void promote(uint32_t tick) {

@@ -9,7 +9,7 @@ void SchedulerCore::start(uint32_t first_tick) {
   for (uint8_t i = 0; i < count_; ++i) {
     runtime_[i].next_release = first_tick + table_[i].phase_ticks;
     for (size_t m = 0; m < detail::machines_in(table_[i]); ++m) {
-      table_[i].machines[m]->set_trace_id(id++);
+      table_[i].machines[m].machine->set_trace_id(id++);
     }
   }
   machine_count_ = id;
@@ -24,7 +24,7 @@ MachineBase* SchedulerCore::machine(uint8_t trace_id) const {
   uint8_t id = 0;
   for (uint8_t i = 0; i < count_; ++i) {
     for (size_t m = 0; m < detail::machines_in(table_[i]); ++m, ++id) {
-      if (id == trace_id) return table_[i].machines[m];
+      if (id == trace_id) return table_[i].machines[m].machine;
     }
   }
   return nullptr;
@@ -53,8 +53,8 @@ void SchedulerCore::run_tick(uint32_t tick, uint32_t now_tick) {
       started = true;
     }
     const Release r{tick, slot.period_ticks, i, start_us};
-    for (size_t m = 0; m < kMaxMachinesPerSlot && slot.machines[m] != nullptr; ++m) {
-      slot.machines[m]->release(r);
+    for (size_t m = 0; m < kMaxMachinesPerSlot && slot.machines[m].machine != nullptr; ++m) {
+      slot.machines[m].machine->release(r);
     }
     const uint32_t end_us = clock_us();
     const uint32_t dt = end_us - start_us;

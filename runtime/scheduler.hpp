@@ -19,18 +19,31 @@
 #include <cstdint>
 
 #include "runtime/machine.hpp"
+#include "runtime/inputs.hpp"
 #include "runtime/text.hpp"
 
 namespace ugv::rt {
 
 inline constexpr size_t kMaxMachinesPerSlot = 8;
 
+// A machine in a slot table: its address, and how many inputs its type declares
+// (port.hpp), which a node's channel table must all feed (node.hpp).
+struct MachineRef {
+  MachineBase* machine = nullptr;
+  uint8_t inputs = 0;
+
+  constexpr MachineRef() = default;
+  constexpr MachineRef(std::nullptr_t) {}
+  template <class M>
+  constexpr MachineRef(M* m) : machine(m), inputs(static_cast<uint8_t>(kInputCount<M>)) {}
+};
+
 struct SlotDecl {
   const char* name;
   uint32_t period_ticks;
   uint32_t phase_ticks;
   uint32_t budget_us;
-  MachineBase* machines[kMaxMachinesPerSlot];
+  MachineRef machines[kMaxMachinesPerSlot];
 };
 
 struct SlotStats {
@@ -46,7 +59,7 @@ struct SlotStats {
 namespace detail {
 constexpr size_t machines_in(const SlotDecl& s) {
   size_t n = 0;
-  while (n < kMaxMachinesPerSlot && s.machines[n] != nullptr) ++n;
+  while (n < kMaxMachinesPerSlot && s.machines[n].machine != nullptr) ++n;
   return n;
 }
 }  // namespace detail
@@ -63,13 +76,13 @@ constexpr bool valid_schedule(const SlotDecl (&table)[N]) {
     const size_t n = detail::machines_in(s);
     if (n == 0) return false;
     for (size_t m = n; m < kMaxMachinesPerSlot; ++m) {
-      if (s.machines[m] != nullptr) return false;
+      if (s.machines[m].machine != nullptr) return false;
     }
     for (size_t m = 0; m < n; ++m) {
       for (size_t j = 0; j <= i; ++j) {
         const size_t limit = j == i ? m : detail::machines_in(table[j]);
         for (size_t k = 0; k < limit; ++k) {
-          if (table[j].machines[k] == s.machines[m]) return false;
+          if (table[j].machines[k].machine == s.machines[m].machine) return false;
         }
       }
     }

@@ -204,7 +204,7 @@ int run(const std::vector<std::string>& args) {
     feed.run_tick(tick, tick);
     virtual_clock.advance();
     if (!quiet && every_ticks > 0 && ticks % every_ticks == every_ticks - 1) {
-      const ugv::guidance::GuidanceCommand& c = master::follower().command();
+      const ugv::msg::GuidanceCommand& c = master::follower().command();
       double heading_deg = std::fmod(c.heading_rad * kRadToDeg, 360.0);
       if (heading_deg < 0) heading_deg += 360.0;
       std::printf("%9.3f %12.2f %10.3f %-8s %d/%d%s\n", (ticks + 1) * clock.tick_us * 1e-6, heading_deg,

@@ -33,7 +33,7 @@ bool PlantLink::take(const can::CanFrame& f) {
   return true;
 }
 
-bool PlantLink::read_encoders(dead_reckoning::EncoderCounts& counts) {
+bool PlantLink::read_encoders(msg::EncoderCounts& counts) {
   const bool fresh = have_counts_ && static_cast<uint32_t>(tick_ - counts_tick_) <= stale_ticks_;
   if (!fresh) {
     ++counters_.stale_reads;
@@ -43,11 +43,11 @@ bool PlantLink::read_encoders(dead_reckoning::EncoderCounts& counts) {
   return true;
 }
 
-can::CanFrame PlantLink::pwm_frame(const pwm::PwmDuty& duty, uint8_t seq) {
+can::CanFrame PlantLink::pwm_frame(const msg::PwmDuty& duty, uint8_t seq) {
   can::CanFrame f = can::make_frame(can::message(can::id::plant_pwm));
-  const can::Signal* signals[pwm::kChannels] = {&can::plant_pwm::right_forward, &can::plant_pwm::right_back,
+  const can::Signal* signals[msg::kPwmChannels] = {&can::plant_pwm::right_forward, &can::plant_pwm::right_back,
                                                 &can::plant_pwm::left_forward, &can::plant_pwm::left_back};
-  for (uint8_t c = 0; c < pwm::kChannels; ++c) {
+  for (uint8_t c = 0; c < msg::kPwmChannels; ++c) {
     const double d = duty.duty[c];
     can::pack_saturated(f, *signals[c], std::isfinite(d) ? d : 0.0);
   }
@@ -55,7 +55,7 @@ can::CanFrame PlantLink::pwm_frame(const pwm::PwmDuty& duty, uint8_t seq) {
   return f;
 }
 
-void PlantLink::write_pwm(const pwm::PwmDuty& duty) {
+void PlantLink::write_pwm(const msg::PwmDuty& duty) {
   if (pwm_pending_) ++counters_.pwm_superseded;
   pending_ = pwm_frame(duty, pwm_seq_++);
   pwm_pending_ = true;

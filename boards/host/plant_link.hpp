@@ -49,29 +49,29 @@ class PlantLink {
   // belongs in the node's receive ring.
   bool take(const can::CanFrame& frame);
   // The newest counts; false when there are none or they are stale.
-  bool read_encoders(dead_reckoning::EncoderCounts& counts);
-  void write_pwm(const pwm::PwmDuty& duty);
+  bool read_encoders(msg::EncoderCounts& counts);
+  void write_pwm(const msg::PwmDuty& duty);
   // Sends duties that waited for the port.
   void flush();
 
   // For nodes/master's Board (context: the PlantLink).
-  static bool read_encoders_fn(void* self, dead_reckoning::EncoderCounts& counts) {
+  static bool read_encoders_fn(void* self, msg::EncoderCounts& counts) {
     return static_cast<PlantLink*>(self)->read_encoders(counts);
   }
-  static void write_pwm_fn(void* self, const pwm::PwmDuty& duty) { static_cast<PlantLink*>(self)->write_pwm(duty); }
+  static void write_pwm_fn(void* self, const msg::PwmDuty& duty) { static_cast<PlantLink*>(self)->write_pwm(duty); }
 
   bool has_counts() const { return have_counts_; }
   uint32_t last_counts_tick() const { return counts_tick_; }
   const PlantLinkCounters& counters() const { return counters_; }
 
   // The plant_pwm frame of a duty set (clipped to 0…1, NaN as 0).
-  static can::CanFrame pwm_frame(const pwm::PwmDuty& duty, uint8_t seq);
+  static can::CanFrame pwm_frame(const msg::PwmDuty& duty, uint8_t seq);
 
  private:
   can::CanPort port_;
   uint32_t stale_ticks_;
   uint32_t tick_ = 0;
-  dead_reckoning::EncoderCounts counts_{};
+  msg::EncoderCounts counts_{};
   bool have_counts_ = false;
   uint32_t counts_tick_ = 0;
   uint8_t encoder_seq_ = 0;

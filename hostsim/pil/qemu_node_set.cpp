@@ -69,8 +69,8 @@ void QemuNodeSet::start(const sim::NodeSetup& setup) {
   compass::start(setup.compass_first_tick, refuse, setup.compass);
   gps_lrf::start(setup.gps_lrf_first_tick, refuse, gps_lrf::Config{});
   master::start(setup.master_first_tick, refuse,
-                master::Board{nullptr, [](void*, dead_reckoning::EncoderCounts&) { return false; },
-                              [](void*, const pwm::PwmDuty&) {}},
+                master::Board{nullptr, [](void*, msg::EncoderCounts&) { return false; },
+                              [](void*, const msg::PwmDuty&) {}},
                 setup.master);
 
   link::Writer cv(link::ToNode::Param);
@@ -170,7 +170,7 @@ void QemuNodeSet::run_tick(uint64_t k, bool probe, bool points, std::string& lrf
   };
   tick(*compass_, setup_.compass_first_tick + k32, setup_.compass_node, 0);
   tick(*gps_lrf_, setup_.gps_lrf_first_tick + k32, setup_.gps_lrf_node, 0);
-  const dead_reckoning::EncoderCounts enc = setup_.read_encoders();
+  const msg::EncoderCounts enc = setup_.read_encoders();
   link::Writer e(link::ToNode::Encoders);
   e.u16(enc.left).u16(enc.right);
   master_->send(e);
@@ -196,7 +196,7 @@ void QemuNodeSet::run_tick(uint64_t k, bool probe, bool points, std::string& lrf
     handle_common(f, setup_.master_node, setup_.master_log);
     link::Reader r = f.reader();
     if (f.is(link::ToHost::Pwm)) {
-      pwm::PwmDuty d;
+      msg::PwmDuty d;
       for (double& x : d.duty) x = r.f64();
       setup_.write_pwm(d);
     } else if (f.is(link::ToHost::Points)) {

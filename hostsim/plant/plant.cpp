@@ -17,13 +17,13 @@
 #include "machines/can/bit_length.hpp"
 #include "machines/can/message_map.hpp"
 #include "machines/can/signal_codec.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::plant {
 namespace {
 
 constexpr int64_t kTickNs = 1'000'000;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
+constexpr double kDegToRad = msg::kPi / 180.0;
 constexpr double kBitrate = 500000.0;
 constexpr int64_t kLoadWindowNs = 100'000'000;
 
@@ -212,7 +212,7 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
     for (; next_wp < index && next_wp < n_wp; ++next_wp) {
       // One the reports skipped was never the current one: its time is the report's.
       if (wp_closest_m[next_wp] > 1e8) {
-        const world::Pose& p = w.world.tank().pose();
+        const msg::Pose& p = w.world.tank().pose();
         wp_closest_m[next_wp] = std::hypot(p.x_m - s.mission.waypoints[next_wp].x_m, p.y_m - s.mission.waypoints[next_wp].y_m);
         wp_closest_t_s[next_wp] = static_cast<double>(w.world.ticks()) * 1e-3;
       }
@@ -250,12 +250,12 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
         master.y_m = can::unpack(fr, can::telemetry_pose::y_m);
         master.heading_rad = can::unpack(fr, can::telemetry_pose::heading_deg) * kDegToRad;
         master.pose_known = true;
-        const world::Pose& p = w.world.tank().pose();
+        const msg::Pose& p = w.world.tank().pose();
         pose_err_sum += std::hypot(master.x_m - p.x_m, master.y_m - p.y_m);
-        heading_err_sum += std::abs(std::remainder(master.heading_rad - p.heading_rad, 2 * kPi)) / kDegToRad;
+        heading_err_sum += std::abs(std::remainder(master.heading_rad - p.heading_rad, 2 * msg::kPi)) / kDegToRad;
         result.pose_error_max_m = std::max(result.pose_error_max_m, std::hypot(master.x_m - p.x_m, master.y_m - p.y_m));
         result.heading_error_max_deg = std::max(
-            result.heading_error_max_deg, std::abs(std::remainder(master.heading_rad - p.heading_rad, 2 * kPi)) / kDegToRad);
+            result.heading_error_max_deg, std::abs(std::remainder(master.heading_rad - p.heading_rad, 2 * msg::kPi)) / kDegToRad);
         ++pose_err_n;
         break;
       }
@@ -355,7 +355,7 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
       }
     }
 
-    const world::Pose& p = w.world.tank().pose();
+    const msg::Pose& p = w.world.tank().pose();
     const double now_s = static_cast<double>(k + 1) * 1e-3;
     result.path_length_m += std::hypot(p.x_m - prev_x, p.y_m - prev_y);
     prev_x = p.x_m;
@@ -375,7 +375,7 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
       sm.t_s = now_s;
       sm.x_m = p.x_m;
       sm.y_m = p.y_m;
-      sm.heading_rad = std::remainder(p.heading_rad, 2 * kPi);
+      sm.heading_rad = std::remainder(p.heading_rad, 2 * msg::kPi);
       sm.speed_mps = vs.speed_mps;
       sm.est_x_m = master.pose_known ? master.x_m : p.x_m;
       sm.est_y_m = master.pose_known ? master.y_m : p.y_m;

@@ -8,11 +8,11 @@
 #include <initializer_list>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <set>
 #include <sstream>
 
 #include "hostsim/sensors/nmea_format.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::scenario {
 
@@ -20,7 +20,7 @@ namespace {
 
 using nlohmann::json;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = msg::kDegToRad;
 
 // Shortest text that reads back as the same double ("-1", "0.127", "1e-09").
 std::string number_text(double v) {

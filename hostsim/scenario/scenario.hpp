@@ -68,7 +68,7 @@ struct Scenario {
   std::string description;
   uint64_t seed = 1;
   double time_limit_s = 600.0;
-  world::Pose start;
+  msg::Pose start;
   Mission mission;
   Ptem ptem;
   world::Obstacles obstacles;

@@ -1,9 +1,9 @@
 #include "hostsim/sensors/compass.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "hostsim/sensors/nmea_format.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::sensors {
 
@@ -64,7 +64,7 @@ void Compass::poll(int64_t t_ns, std::vector<uint8_t>& out) {
     if (epoch_ > 0) wander_.advance(rng_, 1.0 / p_.rate_hz, p_.wander_tau_s);
     const double error_deg = p_.current_bias_deg_per_a * s.motor_current_a +
                              p_.wander_sigma_deg * wander_.value() + rng_.normal(0.0, p_.noise_sigma_deg);
-    uart_.send(compass_sentence(p_, s.pose.heading_rad * 180.0 / std::numbers::pi, error_deg), t_sample + latency_ns);
+    uart_.send(compass_sentence(p_, s.pose.heading_rad * 180.0 / msg::kPi, error_deg), t_sample + latency_ns);
     ++epoch_;
   }
   next_send_ns_ = epoch_time_ns(epoch_) + latency_ns;

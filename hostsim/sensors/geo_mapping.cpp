@@ -1,8 +1,8 @@
 #include "hostsim/sensors/geo_mapping.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::sensors {
 
@@ -10,7 +10,7 @@ namespace {
 constexpr double kA_m = 6378137.0;
 constexpr double kF = 1.0 / 298.257223563;
 constexpr double kE2 = kF * (2.0 - kF);
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = msg::kDegToRad;
 }  // namespace
 
 LocalTangentMapping::LocalTangentMapping(double origin_lat_deg, double origin_lon_deg, double height_m)

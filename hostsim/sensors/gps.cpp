@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include "hostsim/sensors/nmea_format.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::sensors {
 
@@ -66,7 +66,7 @@ GpsErrorModel Gps::model(GpsSolution q, double speed_mps) const {
 
 void Gps::update_solution(int64_t from_ns, int64_t to_ns) {
   if (p_.mode != GpsParams::Mode::Rtk) return;
-  const double limit_radps = p_.drop_turn_rate_deg_s * std::numbers::pi / 180.0;
+  const double limit_radps = p_.drop_turn_rate_deg_s * msg::kPi / 180.0;
   constexpr int64_t kCheck_ns = 1'000'000;
   // On the millisecond grid, so the check does not depend on the epoch times.
   const int64_t first = (std::max<int64_t>(0, from_ns) + kCheck_ns - 1) / kCheck_ns * kCheck_ns;
@@ -128,10 +128,10 @@ void Gps::poll(int64_t t_ns, std::vector<uint8_t>& out) {
       east_.advance(rng_, 1.0 / p_.rate_hz, m.tau_s);
     }
     last_error_m_ = {m.sigma_m * north_.value(), m.sigma_m * east_.value()};
-    const Eigen::Vector2d antenna = s.pose.to_world({p_.antenna_forward_m, 0.0});
+    const Eigen::Vector2d antenna = world::to_world(s.pose, {p_.antenna_forward_m, 0.0});
     const LatLon ll = geo_.to_latlon(antenna + last_error_m_);
     const double speed = std::max(0.0, std::abs(s.speed_mps) + rng_.normal(0.0, p_.speed_sigma_mps));
-    const double course_deg = s.pose.heading_rad * 180.0 / std::numbers::pi + (s.speed_mps < 0.0 ? 180.0 : 0.0);
+    const double course_deg = s.pose.heading_rad * 180.0 / msg::kPi + (s.speed_mps < 0.0 ? 180.0 : 0.0);
     uart_.send(format_epoch(te, ll, solution_, speed, course_deg), te + latency_ns);
     ++epoch_;
   }

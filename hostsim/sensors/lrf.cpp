@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <numbers>
 
 #include "hostsim/sensors/scip.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::sensors {
 
@@ -65,7 +65,7 @@ Urg04lx::Urg04lx(const LrfParams& p, const world::WorldView& world, world::Rng n
 }
 
 double Urg04lx::step_bearing_rad(int step) {
-  return -(step - kFrontStep) * 2.0 * std::numbers::pi / kStepsPerRev;
+  return -(step - kFrontStep) * 2.0 * msg::kPi / kStepsPerRev;
 }
 
 int64_t Urg04lx::rev_start_ns(int64_t rev) const {
@@ -143,9 +143,9 @@ void Urg04lx::follow_motion(int64_t t_ns) {
   // The tick's headings are its first one turned by at most |dheading|.
   const double first = motion_.from.heading_rad;
   const double turn = std::abs(motion_.dheading_rad);
-  anchor_holds_for_tick_ = std::abs(world::wrap_pi(first - anchor_heading_rad_)) + turn < kAnchorSpanRad - 1e-9;
+  anchor_holds_for_tick_ = std::abs(msg::wrap_pi(first - anchor_heading_rad_)) + turn < kAnchorSpanRad - 1e-9;
   for (Cone& c : cones_) {
-    c.tick_offset_rad = world::wrap_pi(first - c.bearing_rad);
+    c.tick_offset_rad = msg::wrap_pi(first - c.bearing_rad);
     c.tick_half_width_rad = c.half_width_rad + turn + 1e-9;
   }
 }
@@ -154,14 +154,14 @@ inline bool Urg04lx::misses_all_tick(int step) const {
   if (!anchor_holds_for_tick_ || casts_all_) return false;
   const double alpha = alpha_[static_cast<size_t>(step)];
   for (const Cone& c : cones_) {
-    if (!(std::abs(world::wrap_pi(c.tick_offset_rad + alpha)) > c.tick_half_width_rad)) return false;
+    if (!(std::abs(msg::wrap_pi(c.tick_offset_rad + alpha)) > c.tick_half_width_rad)) return false;
   }
   return true;
 }
 
 inline double Urg04lx::follow_anchor(double heading_rad) {
   // Headings are in [0, 2π): the difference to the anchor, the short way round.
-  const double d = world::wrap_pi(heading_rad - anchor_heading_rad_);
+  const double d = msg::wrap_pi(heading_rad - anchor_heading_rad_);
   if (d != 0.0 && !(std::abs(d) < kAnchorSpanRad)) {
     move_anchor(heading_rad);
     return 0.0;
@@ -195,7 +195,7 @@ inline bool Urg04lx::misses_every_cylinder(int step, double heading_rad) const {
   if (casts_all_) return false;
   const double bearing = heading_rad + alpha_[static_cast<size_t>(step)];
   for (const Cone& c : cones_) {
-    if (!(std::abs(world::wrap_pi(bearing - c.bearing_rad)) > c.half_width_rad)) return false;
+    if (!(std::abs(msg::wrap_pi(bearing - c.bearing_rad)) > c.half_width_rad)) return false;
   }
   return true;
 }
@@ -208,7 +208,7 @@ inline bool Urg04lx::misses_every_cylinder(int step, double heading_rad) const {
   if (reach_ == Reach::None) return kCodeNoReturn;
   if (reach_ == Reach::Some && misses_all_tick(step)) return kCodeNoReturn;
   if (reach_ == Reach::Unsure) {
-    const world::Pose pose = motion_.pose_at(t_ns);
+    const msg::Pose pose = motion_.pose_at(t_ns);
     if (all_out_of_reach(pose.x_m, pose.y_m)) return kCodeNoReturn;
   }
   const double heading = motion_.heading_at(t_ns);
@@ -218,7 +218,7 @@ inline bool Urg04lx::misses_every_cylinder(int step, double heading_rad) const {
 }
 
 uint32_t Urg04lx::measure_in_view(int step, int64_t t_ns) {
-  const world::Pose pose = world_.state_at(t_ns).pose;
+  const msg::Pose pose = world_.state_at(t_ns).pose;
   double ch, sh;
   heading_trig(pose.heading_rad, ch, sh);
   return range_along(step, pose, ch, sh);
@@ -240,7 +240,7 @@ void Urg04lx::measure_until(int64_t t_ns) {
   }
 }
 
-uint32_t Urg04lx::range_along(int step, const world::Pose& pose, double ch, double sh) {
+uint32_t Urg04lx::range_along(int step, const msg::Pose& pose, double ch, double sh) {
   // The world bearing θ + α as a rotation of the step's fixed (cos α, sin α).
   const auto i = static_cast<size_t>(step);
   const world::Vector2d dir{ch * cos_alpha_[i] - sh * sin_alpha_[i], sh * cos_alpha_[i] + ch * sin_alpha_[i]};
@@ -282,7 +282,7 @@ bool Urg04lx::cones_hold(const world::TickMotion& m) const {
   return cones_valid_ && near(m.from.x_m, m.from.y_m) && near(m.from.x_m + m.dx_m, m.from.y_m + m.dy_m);
 }
 
-void Urg04lx::aim_cones(const world::Pose& at) {
+void Urg04lx::aim_cones(const msg::Pose& at) {
   cones_valid_ = true;
   cone_x_m_ = at.x_m;
   cone_y_m_ = at.y_m;

@@ -162,7 +162,7 @@ class Urg04lx final : public SerialDevice {
   int next_step_ = 0;  // next step of cur_rev_ to measure
   bool cur_laser_all_on_ = true;
   // The range a ray from the pose at bearing θ + α reads, given cos θ and sin θ.
-  uint32_t range_along(int step, const world::Pose& pose, double cos_heading, double sin_heading);
+  uint32_t range_along(int step, const msg::Pose& pose, double cos_heading, double sin_heading);
   std::array<double, kMaxStep + 1> alpha_{}, cos_alpha_{}, sin_alpha_{};
   // cos θ and sin θ of each step's heading: exact at an anchor heading, and
   // within kAnchorSpanRad of it a rotation by the difference (whose sine and
@@ -186,7 +186,7 @@ class Urg04lx final : public SerialDevice {
   // No obstacle of the simulation's world within the laser's range of the
   // vehicle at (x, y) (and no walls): every ray misses, none need be cast.
   bool all_out_of_reach(double x_m, double y_m) const;
-  void aim_cones(const world::Pose& at);
+  void aim_cones(const msg::Pose& at);
   bool cones_hold(const world::TickMotion& m) const;
   bool misses_every_cylinder(int step, double heading_rad) const;
   // all_out_of_reach near (cone_x_m_, cone_y_m_): true everywhere, false

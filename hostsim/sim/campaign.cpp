@@ -10,11 +10,10 @@
 
 #include "hostsim/sim/simulation.hpp"
 #include "hostsim/world/rng.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double legs_length(const scenario::Scenario& s) {
   double sum = 0, x = s.start.x_m, y = s.start.y_m;
@@ -86,14 +85,14 @@ scenario::Scenario random_scenario(const scenario::Scenario& base, uint64_t seed
   s.ptem = scenario::Ptem{};
   s.ptem.threshold = base.ptem.threshold;
   s.obstacles = world::Obstacles{};
-  s.start = world::Pose{};
+  s.start = msg::Pose{};
   world::Rng rng = world::Rng::stream(seed, "campaign");
 
   s.mission.waypoints.clear();
   const int n_wp = 3 + static_cast<int>(rng.uniform() * 3.0);  // 3..5
-  double x = 0, y = 0, bearing = rng.uniform(-kPi, kPi);
+  double x = 0, y = 0, bearing = rng.uniform(-msg::kPi, msg::kPi);
   for (int i = 0; i < n_wp; ++i) {
-    if (i > 0) bearing += rng.uniform(-2.0 * kPi / 3.0, 2.0 * kPi / 3.0);
+    if (i > 0) bearing += rng.uniform(-2.0 * msg::kPi / 3.0, 2.0 * msg::kPi / 3.0);
     const double len = rng.uniform(3.0, 7.0);
     x += len * std::cos(bearing);
     y += len * std::sin(bearing);

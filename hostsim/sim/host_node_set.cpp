@@ -58,11 +58,11 @@ class HostNodeSet final : public NodeSet {
     gps_lrf::start(setup_.gps_lrf_first_tick, setup_.bus->port(setup_.gps_lrf_node), gc);
     rt::install_ticklog(setup_.master_log);
     master::Board board{nullptr,
-                        [](void*, dead_reckoning::EncoderCounts& c) {
+                        [](void*, msg::EncoderCounts& c) {
                           c = g_setup->read_encoders();
                           return true;
                         },
-                        [](void*, const pwm::PwmDuty& d) { g_setup->write_pwm(d); }};
+                        [](void*, const msg::PwmDuty& d) { g_setup->write_pwm(d); }};
     drive_link_.reset();
     if (setup_.drive_frames) {
       drive_link_.emplace(setup_.bus->port(setup_.master_node));
@@ -118,7 +118,7 @@ class HostNodeSet final : public NodeSet {
 
   MasterProbe probe() const override {
     MasterProbe p;
-    const dead_reckoning::Pose& est = master::dead_reckoning().pose();
+    const msg::Pose& est = master::dead_reckoning().pose();
     p.est_x_m = est.x_m;
     p.est_y_m = est.y_m;
     p.est_heading_rad = est.heading_rad;

@@ -29,8 +29,8 @@ struct NodeSetup {
   bus::CanBus* bus = nullptr;
   int compass_node = -1, gps_lrf_node = -1, master_node = -1;  // bus indices
   std::function<void(uint32_t)> lrf_bitrate;                    // the node set the LRF line's rate
-  std::function<dead_reckoning::EncoderCounts()> read_encoders;
-  std::function<void(const pwm::PwmDuty&)> write_pwm;
+  std::function<msg::EncoderCounts()> read_encoders;
+  std::function<void(const msg::PwmDuty&)> write_pwm;
   // The master's encoders and duties travel as drive frames (plant_encoders,
   // plant_pwm) over the bus instead: the loop puts a plant node on it.
   bool drive_frames = false;

@@ -24,6 +24,7 @@
 #include "nodes/gps_lrf/gps_lrf_node.hpp"
 #include "nodes/master/master_node.hpp"
 #include "runtime/ticklog.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::sim {
 namespace {
@@ -33,7 +34,6 @@ namespace compass = ugv::nodes::compass;
 namespace gps_lrf = ugv::nodes::gps_lrf;
 
 constexpr int64_t kTickNs = 1'000'000;
-constexpr uint32_t kTickUs = 1000;
 // The nodes boot at different instants: their tick counters (and clocks) differ
 // by these at simulation time 0. The gps_lrf node's clock wraps during a run.
 constexpr uint32_t kMasterFirstTick = 1;
@@ -55,8 +55,8 @@ void set_lrf_bitrate(uint32_t bitrate) {
   g_loop.lrf_command_line->set_baud(bitrate);
 }
 
-dead_reckoning::EncoderCounts read_encoders() {
-  dead_reckoning::EncoderCounts c;
+msg::EncoderCounts read_encoders() {
+  msg::EncoderCounts c;
   c.left = g_loop.world->world.tank().encoder_left();
   c.right = g_loop.world->world.tank().encoder_right();
   return c;
@@ -89,12 +89,12 @@ struct DrivePlant {
 constexpr int64_t kPwmTimeoutNs = 100'000'000;
 
 
-void write_pwm(const pwm::PwmDuty& d) {
+void write_pwm(const msg::PwmDuty& d) {
   world::PwmDuties w;
-  w.right_forward = d.duty[pwm::kRightForward];
-  w.right_back = d.duty[pwm::kRightBack];
-  w.left_forward = d.duty[pwm::kLeftForward];
-  w.left_back = d.duty[pwm::kLeftBack];
+  w.right_forward = d.duty[msg::kRightForward];
+  w.right_back = d.duty[msg::kRightBack];
+  w.left_forward = d.duty[msg::kLeftForward];
+  w.left_back = d.duty[msg::kLeftBack];
   g_loop.world->world.set_duties(w);
 }
 
@@ -128,7 +128,7 @@ std::pair<double, double> in_body(double px, double py, double x, double y, doub
   return {c * dx + s * dy, -s * dx + c * dy};
 }
 
-double heading_of(double rad) { return std::remainder(rad, 2.0 * 3.14159265358979323846); }
+double heading_of(double rad) { return std::remainder(rad, msg::kTwoPi); }
 
 }  // namespace
 
@@ -150,7 +150,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
 
   // Slot times: host measurements (they vary from run to run; nothing else
   // does), or the lockstep clock, which makes every output reproducible.
-  boards::sim::Lockstep virtual_clock(kTickUs);
+  boards::sim::Lockstep virtual_clock(msg::kTickUs);
   if (options.slot_clock == SimOptions::SlotClock::Host) {
     boards::host::install_clock();
   } else {
@@ -168,7 +168,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
   const int master_node = can_bus.attach("master", [&nodes](const can::CanFrame& f, int64_t t_ns) {
     can::CanFrame rx = f;
     // The master's clock: its tick count times 1 ms, from its boot.
-    rx.time_us = static_cast<uint32_t>((t_ns / 1000) + int64_t{kMasterFirstTick} * kTickUs);
+    rx.time_us = static_cast<uint32_t>((t_ns / 1000) + int64_t{kMasterFirstTick} * msg::kTickUs);
     nodes.master_can_rx(rx);
   });
   const int compass_node = can_bus.attach("compass", [](const can::CanFrame&, int64_t) {});
@@ -290,7 +290,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     }
     virtual_clock.advance();
 
-    const world::Pose& p = w.world.tank().pose();
+    const msg::Pose& p = w.world.tank().pose();
     result.path_length_m += std::hypot(p.x_m - prev_x, p.y_m - prev_y);
     prev_x = p.x_m;
     prev_y = p.y_m;
@@ -358,7 +358,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
   double sum_e = 0, sum_h = 0;
   for (const Sample& sm : result.samples) {
     const double e = std::hypot(sm.est_x_m - sm.x_m, sm.est_y_m - sm.y_m);
-    const double h = std::abs(std::remainder(sm.est_heading_rad - sm.heading_rad, 2 * 3.14159265358979323846)) *
+    const double h = std::abs(std::remainder(sm.est_heading_rad - sm.heading_rad, msg::kTwoPi)) *
                      57.295779513082320876798;
     sum_e += e;
     sum_h += h;

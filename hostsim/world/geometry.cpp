@@ -25,11 +25,11 @@ bool segments_intersect(const Vector2d& p, const Vector2d& q, const Vector2d& r,
 }
 }  // namespace
 
-Vector2d Pose::direction(double bearing_rad) { return {std::cos(bearing_rad), std::sin(bearing_rad)}; }
+Vector2d direction(double bearing_rad) { return {std::cos(bearing_rad), std::sin(bearing_rad)}; }
 
-Vector2d Pose::to_world(const Vector2d& body_m) const {
-  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
-  return {x_m + c * body_m.x() - s * body_m.y(), y_m + s * body_m.x() + c * body_m.y()};
+Vector2d to_world(const msg::Pose& pose, const Vector2d& body_m) {
+  const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);
+  return {pose.x_m + c * body_m.x() - s * body_m.y(), pose.y_m + s * body_m.x() + c * body_m.y()};
 }
 
 std::optional<double> ray_segment_m(const Vector2d& origin, const Vector2d& dir, const Segment& s) {
@@ -56,8 +56,8 @@ double point_segment_distance_m(const Vector2d& p, const Segment& s) {
   return (s.a_m + u * e - p).norm();
 }
 
-double point_footprint_distance_m(const Vector2d& p, const Pose& pose, const Footprint& f) {
-  const Vector2d d = p - pose.position();
+double point_footprint_distance_m(const Vector2d& p, const msg::Pose& pose, const Footprint& f) {
+  const Vector2d d = p - pose.position_m();
   const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);
   // Into the body frame: R(θ)ᵀ d.
   const double bx = c * d.x() + s * d.y();
@@ -67,13 +67,13 @@ double point_footprint_distance_m(const Vector2d& p, const Pose& pose, const Foo
   return std::hypot(gx, gy);
 }
 
-std::vector<Vector2d> footprint_corners(const Pose& pose, const Footprint& f) {
+std::vector<Vector2d> footprint_corners(const msg::Pose& pose, const Footprint& f) {
   const double hl = 0.5 * f.length_m, hw = 0.5 * f.width_m;
-  return {pose.to_world({hl, -hw}), pose.to_world({hl, hw}), pose.to_world({-hl, hw}),
-          pose.to_world({-hl, -hw})};
+  return {to_world(pose, {hl, -hw}), to_world(pose, {hl, hw}), to_world(pose, {-hl, hw}),
+          to_world(pose, {-hl, -hw})};
 }
 
-double footprint_circle_clearance_m(const Pose& pose, const Footprint& f, const Circle& c) {
+double footprint_circle_clearance_m(const msg::Pose& pose, const Footprint& f, const Circle& c) {
   return footprint_circle_clearance_m(pose, std::cos(pose.heading_rad), std::sin(pose.heading_rad), f, c);
 }
 
@@ -83,15 +83,15 @@ namespace {
 struct BeyondSides {
   double ex, ey;
 };
-BeyondSides beyond_sides(const Pose& pose, double co, double si, const Footprint& f, const Circle& c) {
-  const Vector2d d = c.centre_m - pose.position();
+BeyondSides beyond_sides(const msg::Pose& pose, double co, double si, const Footprint& f, const Circle& c) {
+  const Vector2d d = c.centre_m - pose.position_m();
   const double bx = co * d.x() + si * d.y();
   const double by = -si * d.x() + co * d.y();
   return {std::abs(bx) - 0.5 * f.length_m, std::abs(by) - 0.5 * f.width_m};
 }
 }  // namespace
 
-double footprint_circle_clearance_m(const Pose& pose, double co, double si, const Footprint& f, const Circle& c) {
+double footprint_circle_clearance_m(const msg::Pose& pose, double co, double si, const Footprint& f, const Circle& c) {
   const auto [ex, ey] = beyond_sides(pose, co, si, f, c);
   // Signed distance from the centre to the rectangle (negative inside);
   // hypot(x, 0) is |x| exactly (C Annex F), and beside a side one is 0.
@@ -101,7 +101,7 @@ double footprint_circle_clearance_m(const Pose& pose, double co, double si, cons
   return outside + inside - c.radius_m;
 }
 
-double footprint_segment_clearance_m(const Pose& pose, const Footprint& f, const Segment& s) {
+double footprint_segment_clearance_m(const msg::Pose& pose, const Footprint& f, const Segment& s) {
   const std::vector<Vector2d> k = footprint_corners(pose, f);
   if (point_footprint_distance_m(s.a_m, pose, f) == 0.0) return 0.0;
   for (size_t i = 0; i < k.size(); ++i) {
@@ -113,7 +113,7 @@ double footprint_segment_clearance_m(const Pose& pose, const Footprint& f, const
   return best;
 }
 
-double Obstacles::clearance_lower_bound_m(const Pose& pose, double co, double si, const Footprint& f) const {
+double Obstacles::clearance_lower_bound_m(const msg::Pose& pose, double co, double si, const Footprint& f) const {
   if (!walls.empty()) return -std::numeric_limits<double>::infinity();
   double best = std::numeric_limits<double>::infinity();
   for (const Circle& c : cylinders) {
@@ -125,11 +125,11 @@ double Obstacles::clearance_lower_bound_m(const Pose& pose, double co, double si
   return best;
 }
 
-double Obstacles::clearance_m(const Pose& pose, const Footprint& f) const {
+double Obstacles::clearance_m(const msg::Pose& pose, const Footprint& f) const {
   return clearance_m(pose, std::cos(pose.heading_rad), std::sin(pose.heading_rad), f);
 }
 
-double Obstacles::clearance_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const {
+double Obstacles::clearance_m(const msg::Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const {
   double best = std::numeric_limits<double>::infinity();
   for (const Circle& c : cylinders) {
     best = std::min(best, footprint_circle_clearance_m(pose, cos_heading, sin_heading, f, c));

@@ -6,25 +6,18 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <optional>
 #include <vector>
+#include "msg/messages.hpp"
 
 namespace ugv::hostsim::world {
 
 using Vector2d = Eigen::Vector2d;
 
-struct Pose {
-  double x_m = 0.0;  // north
-  double y_m = 0.0;  // east
-  double heading_rad = 0.0;  // clockwise from north
-
-  Vector2d position() const { return {x_m, y_m}; }
-  // Unit vector of a world bearing (θ + α for a body bearing α, positive right).
-  static Vector2d direction(double bearing_rad);
-  // p_NF = p_v + R(θ) p_body, body x forward, y right.
-  Vector2d to_world(const Vector2d& body_m) const;
-};
+// Unit vector of a world bearing (θ + α for a body bearing α, positive right).
+Vector2d direction(double bearing_rad);
+// p_NF = p_v + R(θ) p_body, body x forward, y right.
+Vector2d to_world(const msg::Pose& pose, const Vector2d& body_m);
 
 struct Circle {
   Vector2d centre_m;
@@ -64,10 +57,10 @@ std::optional<double> ray_segment_m(const Vector2d& origin, const Vector2d& dir,
 
 double point_segment_distance_m(const Vector2d& p, const Segment& s);
 // Distance from a point to the footprint at pose (0 inside it).
-double point_footprint_distance_m(const Vector2d& p, const Pose& pose, const Footprint& f);
+double point_footprint_distance_m(const Vector2d& p, const msg::Pose& pose, const Footprint& f);
 // The corners in order front left, front right, rear right, rear left (body y
 // points right, so "left" is y = -width/2).
-std::vector<Vector2d> footprint_corners(const Pose& pose, const Footprint& f);
+std::vector<Vector2d> footprint_corners(const msg::Pose& pose, const Footprint& f);
 
 // cos and sin of the last angle asked for, evaluated again only when the angle
 // changes: exactly what std::cos and std::sin give.
@@ -86,12 +79,12 @@ struct TrigCache {
 // Clearance between the footprint and an obstacle: the gap between the
 // outlines, negative when the circle's boundary is inside the rectangle by that
 // much (its centre's distance minus the radius).
-double footprint_circle_clearance_m(const Pose& pose, const Footprint& f, const Circle& c);
+double footprint_circle_clearance_m(const msg::Pose& pose, const Footprint& f, const Circle& c);
 // The same with cos and sin of the pose's heading given.
-double footprint_circle_clearance_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f,
+double footprint_circle_clearance_m(const msg::Pose& pose, double cos_heading, double sin_heading, const Footprint& f,
                                     const Circle& c);
 // Gap between the footprint and a segment; 0 when they touch or cross.
-double footprint_segment_clearance_m(const Pose& pose, const Footprint& f, const Segment& s);
+double footprint_segment_clearance_m(const msg::Pose& pose, const Footprint& f, const Segment& s);
 
 // The static obstacles of a world.
 struct Obstacles {
@@ -101,7 +94,7 @@ struct Obstacles {
   // Nearest hit of the ray (a world bearing, or a unit direction) within
   // max_range_m, or nothing.
   std::optional<double> cast_m(const Vector2d& origin, double bearing_rad, double max_range_m) const {
-    return cast_m(origin, Pose::direction(bearing_rad), max_range_m);
+    return cast_m(origin, direction(bearing_rad), max_range_m);
   }
   std::optional<double> cast_m(const Vector2d& origin, const Vector2d& dir, double max_range_m) const {
     // Inline: the laser casts some 7 000 rays a simulated second.
@@ -123,36 +116,21 @@ struct Obstacles {
     return best;
   }
   // Smallest clearance of the footprint to any obstacle; +inf when there are none.
-  double clearance_m(const Pose& pose, const Footprint& f) const;
+  double clearance_m(const msg::Pose& pose, const Footprint& f) const;
   // The same with cos and sin of the pose's heading given.
-  double clearance_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const;
+  double clearance_m(const msg::Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const;
   // At most clearance_m(pose, cos_heading, sin_heading, f), with no hypot:
   // each cylinder's centre beyond the nearer of the rectangle's side lines.
-  double clearance_lower_bound_m(const Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const;
+  double clearance_lower_bound_m(const msg::Pose& pose, double cos_heading, double sin_heading, const Footprint& f) const;
 };
 
 // Angles here are rarely more than a turn away from the range, so a branch
 // usually does the work of fmod (which the 1 kHz pose history would feel);
 // inline, as the laser interpolates the pose for every step.
 
-// Wraps an angle into (-π, π].
-inline double wrap_pi(double angle_rad) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
-  double a = angle_rad;
-  if (a > std::numbers::pi && a <= 3.0 * std::numbers::pi) {
-    a -= two_pi;
-  } else if (a <= -std::numbers::pi && a > -3.0 * std::numbers::pi) {
-    a += two_pi;
-  } else if (a > std::numbers::pi || a <= -std::numbers::pi) {
-    a = std::remainder(a, two_pi);
-  }
-  if (a <= -std::numbers::pi) a += two_pi;
-  return a;
-}
-
 // Wraps an angle into [0, 2π).
 inline double wrap_two_pi(double angle_rad) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
+  constexpr double two_pi = 2.0 * msg::kPi;
   double a = angle_rad;
   if (a >= two_pi && a < 2.0 * two_pi) {
     a -= two_pi;

@@ -1,9 +1,9 @@
 #include "hostsim/world/tank.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::world {
 
@@ -24,7 +24,7 @@ double side_omega_radps(double forward_duty, double back_duty, double omega_max_
 }
 
 MotorGains gains_for_drift(const TankParams& p) {
-  const double drift_rad = p.drift_deg_per_10m * std::numbers::pi / 180.0;
+  const double drift_rad = p.drift_deg_per_10m * msg::kPi / 180.0;
   const double k = drift_rad * p.effective_track_m / (2.0 * 10.0);
   if (!(std::abs(k) < 1.0)) {
     throw std::invalid_argument("tank drift of " + std::to_string(p.drift_deg_per_10m) +
@@ -46,7 +46,7 @@ std::pair<bool, bool> quadrature_ab(int64_t count) {
   }
 }
 
-Tank::Tank(const TankParams& p, const Pose& start) : params_(p), gains_(gains_for_drift(p)), pose_(start) {}
+Tank::Tank(const TankParams& p, const msg::Pose& start) : params_(p), gains_(gains_for_drift(p)), pose_(start) {}
 
 void Tank::set_duties(const PwmDuties& d) {
   const auto check = [](double v, const char* name) {

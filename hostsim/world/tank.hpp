@@ -80,7 +80,7 @@ std::pair<bool, bool> quadrature_ab(int64_t count);
 
 class Tank {
  public:
-  explicit Tank(const TankParams& p, const Pose& start = {});
+  explicit Tank(const TankParams& p, const msg::Pose& start = {});
 
   // Throws std::invalid_argument naming the channel if a duty is outside 0..1
   // or not a number: a PWM output that leaves that range is a bug upstream.
@@ -88,7 +88,7 @@ class Tank {
   const PwmDuties& duties() const { return duties_; }
   void step(double dt_s);
 
-  const Pose& pose() const { return pose_; }
+  const msg::Pose& pose() const { return pose_; }
   // std::cos and std::sin of pose().heading_rad (mostly left over from step()).
   void heading_trig(double& cos_heading, double& sin_heading) const {
     trig_.at(pose_.heading_rad);
@@ -121,7 +121,7 @@ class Tank {
  private:
   TankParams params_;
   MotorGains gains_;
-  Pose pose_;
+  msg::Pose pose_;
   PwmDuties duties_;
   // The commanded sprocket speeds of duties_ (the duties change a few times a
   // second, the tank steps a thousand).

@@ -7,7 +7,7 @@
 
 namespace ugv::hostsim::world {
 
-World::World(const TankParams& tank, const Pose& start, Obstacles obstacles, int64_t tick_ns, double history_s)
+World::World(const TankParams& tank, const msg::Pose& start, Obstacles obstacles, int64_t tick_ns, double history_s)
     : tank_(tank, start), obstacles_(std::move(obstacles)), tick_ns_(tick_ns) {
   if (tick_ns <= 0) throw std::invalid_argument("world: tick must be positive");
   history_ticks_ = static_cast<size_t>(std::ceil(history_s * kNsPerS / static_cast<double>(tick_ns))) + 2;

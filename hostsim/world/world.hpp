@@ -10,6 +10,7 @@
 
 #include "hostsim/world/geometry.hpp"
 #include "hostsim/world/tank.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::hostsim::world {
 
@@ -17,7 +18,7 @@ inline constexpr int64_t kNsPerS = 1'000'000'000;
 inline constexpr int64_t kNsPerMs = 1'000'000;
 
 struct VehicleState {
-  Pose pose;
+  msg::Pose pose;
   double speed_mps = 0.0;       // along the heading (negative reversing)
   double yaw_rate_radps = 0.0;  // θ̇, positive clockwise
   double motor_current_a = 0.0;  // both motors
@@ -29,17 +30,17 @@ struct TickMotion {
   int64_t start_ns = 0;
   int64_t end_ns = 0;  // pose_at holds for start_ns <= t_ns < end_ns
   int64_t tick_ns = 1;
-  Pose from;
+  msg::Pose from;
   double dx_m = 0.0, dy_m = 0.0, dheading_rad = 0.0;
 
-  static TickMotion between(int64_t start_ns, int64_t tick_ns, const Pose& a, const Pose& b) {
+  static TickMotion between(int64_t start_ns, int64_t tick_ns, const msg::Pose& a, const msg::Pose& b) {
     return {start_ns, start_ns + tick_ns, tick_ns, a, b.x_m - a.x_m, b.y_m - a.y_m,
-            wrap_pi(b.heading_rad - a.heading_rad)};
+            msg::wrap_pi(b.heading_rad - a.heading_rad)};
   }
   // Only the tick's start, before the tick has run.
-  static TickMotion at_rest(int64_t start_ns, const Pose& a) { return {start_ns, start_ns + 1, 1, a, 0.0, 0.0, 0.0}; }
+  static TickMotion at_rest(int64_t start_ns, const msg::Pose& a) { return {start_ns, start_ns + 1, 1, a, 0.0, 0.0, 0.0}; }
   bool covers(int64_t t_ns) const { return t_ns >= start_ns && t_ns < end_ns; }
-  Pose pose_at(int64_t t_ns) const {
+  msg::Pose pose_at(int64_t t_ns) const {
     const int64_t rem = t_ns - start_ns;
     if (rem == 0) return from;
     const double f = fraction(rem);
@@ -67,7 +68,7 @@ class WorldView {
 
 class World final : public WorldView {
  public:
-  World(const TankParams& tank, const Pose& start, Obstacles obstacles, int64_t tick_ns = kNsPerMs,
+  World(const TankParams& tank, const msg::Pose& start, Obstacles obstacles, int64_t tick_ns = kNsPerMs,
         double history_s = 2.0);
 
   // Duties in effect from the next step on.

@@ -1,12 +1,13 @@
 #include "machines/controller/tank_controller.hpp"
 
 #include <cmath>
+#include "msg/units.hpp"
 
 namespace ugv::controller {
 
 using guidance::clamp;
 using guidance::fresh;
-using guidance::wrap_pi;
+using msg::wrap_pi;
 
 void saturate_preserving_turn(double& left_radps, double& right_radps, double omega_max_radps) {
   const double common = 0.5 * (left_radps + right_radps);
@@ -27,12 +28,12 @@ void saturate_preserving_turn(double& left_radps, double& right_radps, double om
 void TankController::compute(double heading_cmd_rad, double speed_cmd_mps, double heading_rad,
                              double speed_mps, double& left_radps, double& right_radps) const {
   const TankControllerParams& p = params_;
-  const double e = wrap_pi(heading_cmd_rad - heading_rad);
+  const double e = msg::wrap_pi(heading_cmd_rad - heading_rad);
   const double turn_radps = clamp(p.heading_gain_per_s * e, -p.max_turn_rate_radps, p.max_turn_rate_radps);
   // Only cos e > 0 counts (|e| < pi/2), where its series to e^12 is within
   // 7e-9 of it: far cheaper than the library's cosine in software double.
   double cos_e = 0.0;
-  if (e > -0.5 * guidance::kPi && e < 0.5 * guidance::kPi) {
+  if (e > -0.5 * msg::kPi && e < 0.5 * msg::kPi) {
     const double e2 = e * e;
     cos_e = 1.0 - e2 * (1.0 / 2 - e2 * (1.0 / 24 - e2 * (1.0 / 720 - e2 * (1.0 / 40320 - e2 * (1.0 / 3628800 - e2 * (1.0 / 479001600))))));
     if (cos_e < 0.0) cos_e = 0.0;
@@ -50,38 +51,40 @@ void TankController::on_release() {
   const rt::Release& r = current_release();
   uint8_t causes = 0;
 
-  guidance::GuidanceCommand cmd{};
-  if (command_in_ != nullptr) cmd = command_in_->read(r.tick).value;
+  msg::GuidanceCommand cmd{};
+  if (command.bound()) cmd = command.read(r.tick).value;
   if (!cmd.valid || !std::isfinite(cmd.heading_rad) || !std::isfinite(cmd.speed_mps) ||
       !fresh(r.tick, cmd.stamp_tick, command_max_age_ticks_)) {
     causes |= kCommandStale;
   }
   if (cmd.stop) causes |= kStopFlag;
 
-  guidance::Pose pose{};
-  if (pose_in_ != nullptr) pose = pose_in_->read(r.tick).value;
-  if (!pose.valid || !std::isfinite(pose.heading_rad) || !std::isfinite(pose.speed_mps) ||
-      !fresh(r.tick, pose.stamp_tick, pose_max_age_ticks_)) {
+  msg::Pose p{};
+  if (pose.bound()) p = pose.read(r.tick).value;
+  if (!p.valid || !std::isfinite(p.heading_rad) || !std::isfinite(p.speed_mps) ||
+      !fresh(r.tick, p.stamp_tick, pose_max_age_ticks_)) {
     causes |= kPoseStale;
   }
 
-  SensorStamps sensors{};
-  if (sensors_in_ != nullptr) sensors = sensors_in_->read(r.tick).value;
-  if (!sensors.scan_seen || !fresh(r.tick, sensors.scan_tick, scan_max_age_ticks_)) {
+  msg::SensorStamps stamps{};
+  if (sensors.bound()) stamps = sensors.read(r.tick).value;
+  if (!stamps.scan_seen || !fresh(r.tick, stamps.scan_tick, scan_max_age_ticks_)) {
     causes |= kScanStale;
   }
   causes_ = causes;
 
-  WheelCommand w{};
+  msg::WheelCommand w{};
   w.stamp_tick = r.tick;
   heading_error_rad_ = 0.0;
   if (causes == 0) {
-    heading_error_rad_ = wrap_pi(cmd.heading_rad - pose.heading_rad);
-    compute(cmd.heading_rad, cmd.speed_mps, pose.heading_rad, pose.speed_mps, w.left_radps, w.right_radps);
+    heading_error_rad_ = msg::wrap_pi(cmd.heading_rad - p.heading_rad);
+    compute(cmd.heading_rad, cmd.speed_mps, p.heading_rad, p.speed_mps, w.left_radps, w.right_radps);
     w.enable = std::isfinite(w.left_radps) && std::isfinite(w.right_radps);
     if (!w.enable) w.left_radps = w.right_radps = 0.0;
   }
+  w.hold_causes = causes;
   wheels_ = w;
+  wheels_out.write(r.tick, w);
 }
 
 }  // namespace ugv::controller

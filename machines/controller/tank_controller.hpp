@@ -38,7 +38,8 @@
 
 #include "machines/guidance/types.hpp"
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
+#include "msg/messages.hpp"
 
 namespace ugv::controller {
 
@@ -59,19 +60,6 @@ struct TankControllerParams {
   double scan_max_age_s = 0.5;      // the laser scans at 10 Hz: five scans missed
   double command_max_age_s = 0.35;  // the nav slot (10 Hz, unit delay) plus one missed release
   double base_tick_s = guidance::kDefaultBaseTickS;
-};
-
-// When the sensor data guidance depends on was last measured (master ticks).
-struct SensorStamps {
-  uint32_t scan_tick = 0;  // the laser scan last integrated into the map
-  bool scan_seen = false;
-};
-
-struct WheelCommand {
-  double left_radps = 0.0;
-  double right_radps = 0.0;
-  uint32_t stamp_tick = 0;
-  bool enable = false;  // false: hold the vehicle (all PWM channels at zero)
 };
 
 // Limits (left, right) to |ω| ≤ ω_max keeping left − right where possible.
@@ -102,14 +90,15 @@ class TankController final : public rt::PolledMachine<TankController, TankContro
         pose_max_age_ticks_(guidance::ticks_from_s(params.pose_max_age_s, params.base_tick_s)),
         scan_max_age_ticks_(guidance::ticks_from_s(params.scan_max_age_s, params.base_tick_s)) {}
 
-  void connect(rt::RateTransition<guidance::GuidanceCommand>* command, rt::RateTransition<guidance::Pose>* pose,
-               rt::RateTransition<SensorStamps>* sensors) {
-    command_in_ = command;
-    pose_in_ = pose;
-    sensors_in_ = sensors;
-  }
+  // An input left unbound reads as never received (the vehicle is held).
+  rt::In<msg::GuidanceCommand> command;
+  rt::In<msg::Pose> pose;
+  rt::In<msg::SensorStamps> sensors;
+  rt::Out<msg::WheelCommand> wheels_out;
+  static constexpr auto kInputs = rt::inputs(&TankController::command, &TankController::pose,
+                                             &TankController::sensors);
 
-  const WheelCommand& wheels() const { return wheels_; }
+  const msg::WheelCommand& wheels() const { return wheels_; }
   const TankControllerParams& params() const { return params_; }
   uint8_t causes() const { return causes_; }
   double heading_error_rad() const { return heading_error_rad_; }
@@ -134,10 +123,7 @@ class TankController final : public rt::PolledMachine<TankController, TankContro
   uint32_t command_max_age_ticks_;
   uint32_t pose_max_age_ticks_;
   uint32_t scan_max_age_ticks_;
-  rt::RateTransition<guidance::GuidanceCommand>* command_in_ = nullptr;
-  rt::RateTransition<guidance::Pose>* pose_in_ = nullptr;
-  rt::RateTransition<SensorStamps>* sensors_in_ = nullptr;
-  WheelCommand wheels_{};
+  msg::WheelCommand wheels_{};
   uint8_t causes_ = kPoseStale | kScanStale | kCommandStale;
   double heading_error_rad_ = 0.0;
   uint32_t safe_entries_ = 0;

@@ -3,12 +3,12 @@
 #include <cmath>
 
 #include "machines/guidance/types.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::dead_reckoning {
 
 // The same wrap as guidance's: (−π, π], a step within a turn, remainder()
 // beyond (exact, no drift from repeated ±2π).
-double wrap_pi(double angle_rad) { return guidance::wrap_pi(angle_rad); }
 
 namespace {
 // sin(h)/h: the chord of an arc of length d that turns by 2h is d·sin(h)/h.
@@ -38,12 +38,12 @@ DeadReckoning::DeadReckoning(const DeadReckoningParams& params, const char* inst
   inv_track_width_ = 1.0 / params_.track_width_m;
 }
 
-void DeadReckoning::set_encoders(const EncoderCounts& counts) {
+void DeadReckoning::set_encoders(const msg::EncoderCounts& counts) {
   counts_ = counts;
   counts_pending_ = true;
 }
 
-void DeadReckoning::set_compass(const CompassSample& sample) {
+void DeadReckoning::set_compass(const msg::CompassSample& sample) {
   compass_ = sample;
   compass_pending_ = true;
 }
@@ -52,7 +52,7 @@ void DeadReckoning::set_pose(double x_m, double y_m, double heading_rad) {
   const double dx = x_m - x_m_, dy = y_m - y_m_;
   x_m_ = x_m;
   y_m_ = y_m;
-  heading_rad_ = wrap_pi(heading_rad);
+  heading_rad_ = msg::wrap_pi(heading_rad);
   for (Entry& e : history_) {
     e.x_m += dx;
     e.y_m += dy;
@@ -73,7 +73,7 @@ void DeadReckoning::shift_position(double dx_m, double dy_m) {
   }
   pose_.x_m = x_m_;
   pose_.y_m = y_m_;
-  if (ports_.pose_out != nullptr && started_) ports_.pose_out->write(now_, pose_);
+  if (started_) pose_out.write(now_, pose_);
 }
 
 const DeadReckoning::Entry& DeadReckoning::entry(uint8_t back) const {
@@ -112,21 +112,21 @@ double DeadReckoning::encoder_heading_at(uint32_t tick) const {
     if (i == 0 || after == 0) return e.encoder_heading_rad;
     const Entry& later = entry(static_cast<uint8_t>(i - 1));
     const double f = static_cast<double>(after) / static_cast<double>(static_cast<int32_t>(later.tick - e.tick));
-    return wrap_pi(e.encoder_heading_rad + f * wrap_pi(later.encoder_heading_rad - e.encoder_heading_rad));
+    return msg::wrap_pi(e.encoder_heading_rad + f * msg::wrap_pi(later.encoder_heading_rad - e.encoder_heading_rad));
   }
   return count_ > 0 ? entry(static_cast<uint8_t>(count_ - 1)).encoder_heading_rad : encoder_heading_rad_;
 }
 
 void DeadReckoning::read_ports() {
-  if (ports_.encoders != nullptr) {
-    const rt::Sample<EncoderCounts>& s = ports_.encoders->read(now_);
+  if (encoders.bound()) {
+    const rt::Sample<msg::EncoderCounts>& s = encoders.read(now_);
     if (s.seq != 0 && s.seq != encoder_seq_) {
       encoder_seq_ = s.seq;
       set_encoders(s.value);
     }
   }
-  if (ports_.compass != nullptr) {
-    const rt::Sample<CompassSample>& s = ports_.compass->read(now_);
+  if (compass.bound()) {
+    const rt::Sample<msg::CompassSample>& s = compass.read(now_);
     if (s.seq != 0 && s.seq != compass_seq_) {
       compass_seq_ = s.seq;
       set_compass(s.value);
@@ -138,7 +138,7 @@ void DeadReckoning::read_ports() {
 // encoder heading (and its history entry written).
 void DeadReckoning::apply_compass(double encoder_turn_rad) {
   if (!compass_pending_) {
-    heading_rad_ = wrap_pi(heading_rad_ + encoder_turn_rad);
+    heading_rad_ = msg::wrap_pi(heading_rad_ + encoder_turn_rad);
     return;
   }
   compass_pending_ = false;
@@ -147,12 +147,12 @@ void DeadReckoning::apply_compass(double encoder_turn_rad) {
   if (!std::isfinite(compass_.heading_rad) || sample_age < -future_slack ||
       sample_age > static_cast<int64_t>(params_.compass_fresh_ticks)) {
     ++compass_rejected_;
-    heading_rad_ = wrap_pi(heading_rad_ + encoder_turn_rad);
+    heading_rad_ = msg::wrap_pi(heading_rad_ + encoder_turn_rad);
     return;
   }
   // The compass at its sample time, advanced by what the tracks turned since.
-  const double turned_since = wrap_pi(encoder_heading_rad_ - encoder_heading_at(compass_.sample_tick));
-  heading_rad_ = wrap_pi(compass_.heading_rad + params_.compass_offset_rad + turned_since);
+  const double turned_since = msg::wrap_pi(encoder_heading_rad_ - encoder_heading_at(compass_.sample_tick));
+  heading_rad_ = msg::wrap_pi(compass_.heading_rad + params_.compass_offset_rad + turned_since);
   // A sample newer than the last used one decides freshness; an older one
   // (reordered on the bus) still corrects the heading but does not refresh it.
   if (!has_compass_ || static_cast<int32_t>(compass_.sample_tick - last_compass_tick_) > 0) {
@@ -168,7 +168,7 @@ void DeadReckoning::apply_compass(double encoder_turn_rad) {
 // thousands of instructions in software double; the library's every 64th time,
 // and after a larger jump, so rounding cannot build up.
 void DeadReckoning::cos_sin(double angle_rad, double& c, double& s) {
-  const double d = wrap_pi(angle_rad - trig_rad_);
+  const double d = msg::wrap_pi(angle_rad - trig_rad_);
   if (trig_valid_ && trig_steps_ < 64 && d > -0.1 && d < 0.1) {
     double cd = 1.0, sd = 0.0;
     guidance::cos_sin(d, cd, sd);
@@ -199,6 +199,7 @@ void DeadReckoning::on_release() {
 
   // Track travel since the last release.
   double d_left_m = 0.0, d_right_m = 0.0;
+  pose_.valid = counts_pending_;  // fresh counts in this release
   if (counts_pending_) {
     counts_pending_ = false;
     if (have_counts_) {
@@ -221,7 +222,7 @@ void DeadReckoning::on_release() {
   }
   const double turn_rad = (d_left_m - d_right_m) * inv_track_width_;  // clockwise positive
   const double d_m = 0.5 * (d_left_m + d_right_m);
-  encoder_heading_rad_ = wrap_pi(encoder_heading_rad_ + turn_rad);
+  encoder_heading_rad_ = msg::wrap_pi(encoder_heading_rad_ + turn_rad);
   odometer_m_ += d_m;
 
   // Append this release to the history first, so that a compass sample taken
@@ -258,17 +259,17 @@ void DeadReckoning::on_release() {
 }
 
 void DeadReckoning::publish() {
-  pose_.tick = now_;
+  pose_.stamp_tick = now_;
   pose_.x_m = x_m_;
   pose_.y_m = y_m_;
   pose_.heading_rad = heading_rad_;
   uint8_t flags = 0;
-  if (has_compass_) flags |= kHeadingAbsolute;
-  if (compass_fresh()) flags |= kCompassFresh;
-  if (gps_aided_) flags |= kGpsAided;
-  if (have_counts_) flags |= kEncodersValid;
+  if (has_compass_) flags |= msg::kHeadingAbsolute;
+  if (compass_fresh()) flags |= msg::kCompassFresh;
+  if (gps_aided_) flags |= msg::kGpsAided;
+  if (have_counts_) flags |= msg::kEncodersValid;
   pose_.flags = flags;
-  if (ports_.pose_out != nullptr) ports_.pose_out->write(now_, pose_);
+  pose_out.write(now_, pose_);
 }
 
 }  // namespace ugv::dead_reckoning

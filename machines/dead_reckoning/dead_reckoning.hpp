@@ -34,7 +34,7 @@
 //   speed    signed (forward positive), over the last speed_window_releases
 //            releases, because one release holds only a few counts.
 //
-// Inputs are plain setter calls, or ports (rt::RateTransition pointers) read at
+// Inputs are plain setter calls, or ports (rt::In, bound by the node) read at
 // each release, a fresh value being one with a fresh sequence number:
 //   encoders  the raw counters, read in the same slot before this machine;
 //   compass   true heading (radians) and the base tick it was measured at;
@@ -43,39 +43,12 @@
 #include <cstdint>
 
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
+#include "msg/units.hpp"
+#include "msg/messages.hpp"
 
 namespace ugv::dead_reckoning {
 
-inline constexpr double kPi = 3.14159265358979323846;
-// Wraps an angle to (−π, π].
-double wrap_pi(double angle_rad);
-
-struct EncoderCounts {
-  uint16_t left = 0;   // free-running hardware counters
-  uint16_t right = 0;
-};
-
-struct CompassSample {
-  double heading_rad = 0.0;  // true heading of the compass
-  uint32_t sample_tick = 0;  // base tick at which it was measured (master's clock)
-};
-
-// Pose::flags
-inline constexpr uint8_t kHeadingAbsolute = 1u << 0;  // a compass sample has been used
-inline constexpr uint8_t kCompassFresh = 1u << 1;     // the newest one is fresh
-inline constexpr uint8_t kGpsAided = 1u << 2;         // GpsAiding accepts fixes
-inline constexpr uint8_t kEncodersValid = 1u << 3;    // counts have been received
-
-struct Pose {
-  uint32_t tick = 0;            // base tick of the release that produced it
-  double x_m = 0.0;             // NF, north
-  double y_m = 0.0;             // NF, east
-  double heading_rad = 0.0;     // (−π, π], clockwise from north
-  double speed_mps = 0.0;       // forward positive
-  double yaw_rate_radps = 0.0;  // from the encoders, clockwise positive
-  uint8_t flags = 0;
-};
 
 struct DeadReckoningParams {
   // Counts per metre of track travel; negative for a counter that counts down
@@ -110,16 +83,16 @@ class DeadReckoning final : public rt::PolledMachine<DeadReckoning, DeadReckonin
 
   explicit DeadReckoning(const DeadReckoningParams& params = {}, const char* instance_name = nullptr);
 
-  struct Ports {
-    rt::RateTransition<EncoderCounts>* encoders = nullptr;
-    rt::RateTransition<CompassSample>* compass = nullptr;
-    rt::RateTransition<Pose>* pose_out = nullptr;
-  };
-  void connect(const Ports& ports) { ports_ = ports; }
+  rt::In<msg::EncoderCounts> encoders;
+  rt::In<msg::CompassSample> compass;
+  // Published at every release (and again when a GPS fix shifts it). Valid when
+  // this release had fresh encoder counts: without them the pose is a guess.
+  rt::Out<msg::Pose> pose_out;
+  static constexpr auto kInputs = rt::inputs(&DeadReckoning::encoders, &DeadReckoning::compass);
 
   // Inputs for the next release (instead of, or as well as, the ports).
-  void set_encoders(const EncoderCounts& counts);
-  void set_compass(const CompassSample& sample);
+  void set_encoders(const msg::EncoderCounts& counts);
+  void set_compass(const msg::CompassSample& sample);
   // Puts the vehicle at a pose (start, or a known position); keeps the state.
   void set_pose(double x_m, double y_m, double heading_rad);
   // GPS correction: moves the position (and its recent history) by (dx, dy) and
@@ -131,7 +104,7 @@ class DeadReckoning final : public rt::PolledMachine<DeadReckoning, DeadReckonin
   // if the tick is older than the history or newer than the last release.
   bool position_at(uint32_t tick, double& x_m, double& y_m) const;
 
-  const Pose& pose() const { return pose_; }
+  const msg::Pose& pose() const { return pose_; }
   const DeadReckoningParams& params() const { return params_; }
   uint32_t compass_used() const { return compass_used_; }
   uint32_t compass_rejected() const { return compass_rejected_; }  // late, from the future, or not finite
@@ -172,15 +145,14 @@ class DeadReckoning final : public rt::PolledMachine<DeadReckoning, DeadReckonin
   void publish();
 
   DeadReckoningParams params_;
-  Ports ports_{};
   uint32_t encoder_seq_ = 0;
   uint32_t compass_seq_ = 0;
 
-  EncoderCounts counts_{};
-  EncoderCounts previous_counts_{};
+  msg::EncoderCounts counts_{};
+  msg::EncoderCounts previous_counts_{};
   bool counts_pending_ = false;
   bool have_counts_ = false;
-  CompassSample compass_{};
+  msg::CompassSample compass_{};
   bool compass_pending_ = false;
   bool has_compass_ = false;
   uint32_t last_compass_tick_ = 0;
@@ -199,7 +171,7 @@ class DeadReckoning final : public rt::PolledMachine<DeadReckoning, DeadReckonin
   uint8_t newest_ = 0;
   uint8_t count_ = 0;
 
-  Pose pose_{};
+  msg::Pose pose_{};
   uint32_t compass_used_ = 0;
   uint32_t compass_rejected_ = 0;
   uint32_t encoder_faults_ = 0;

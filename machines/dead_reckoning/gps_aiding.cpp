@@ -4,26 +4,26 @@
 
 namespace ugv::dead_reckoning {
 
-double GpsAiding::gain(FixQuality q) const {
+double GpsAiding::gain(msg::FixQuality q) const {
   switch (q) {
-    case FixQuality::RtkFixed: return params_.gain_rtk_fixed;
-    case FixQuality::RtkFloat: return params_.gain_rtk_float;
-    case FixQuality::Dgps: return params_.gain_dgps;
-    case FixQuality::Single: return params_.gain_single;
+    case msg::FixQuality::RtkFixed: return params_.gain_rtk_fixed;
+    case msg::FixQuality::RtkFloat: return params_.gain_rtk_float;
+    case msg::FixQuality::Dgps: return params_.gain_dgps;
+    case msg::FixQuality::Single: return params_.gain_single;
     default: return 0.0;  // invalid, dead-reckoned by the receiver, manual, simulated, PPS
   }
 }
 
-double GpsAiding::margin_m(FixQuality q) const {
+double GpsAiding::margin_m(msg::FixQuality q) const {
   switch (q) {
-    case FixQuality::RtkFixed: return params_.margin_rtk_fixed_m;
-    case FixQuality::RtkFloat: return params_.margin_rtk_float_m;
-    case FixQuality::Dgps: return params_.margin_dgps_m;
+    case msg::FixQuality::RtkFixed: return params_.margin_rtk_fixed_m;
+    case msg::FixQuality::RtkFloat: return params_.margin_rtk_float_m;
+    case msg::FixQuality::Dgps: return params_.margin_dgps_m;
     default: return params_.margin_single_m;
   }
 }
 
-void GpsAiding::process(const GpsFix& fix) {
+void GpsAiding::process(const msg::GpsFix& fix) {
   const double g = gain(fix.quality);
   if (!(g > 0.0) || !std::isfinite(fix.x_m) || !std::isfinite(fix.y_m)) {
     ++ignored_;
@@ -61,8 +61,8 @@ void GpsAiding::process(const GpsFix& fix) {
 void GpsAiding::on_release() {
   now_ = current_release().tick;
   accepted_now_ = false;
-  if (fixes_in_ != nullptr) {
-    const rt::Sample<GpsFix>& s = fixes_in_->read(now_);
+  if (fixes.bound()) {
+    const rt::Sample<msg::GpsFix>& s = fixes.read(now_);
     if (s.seq != 0 && s.seq != fixes_seq_) {
       fixes_seq_ = s.seq;
       set_fix(s.value);

@@ -12,7 +12,7 @@
 //              accepted)                     reacquire (a fix is accepted)
 //
 // Dead reckoning alone goes on in NoFix and Holdover; the pose carries the
-// kGpsAided flag in Aiding only (from the release after the state changed).
+// msg::kGpsAided flag in Aiding only (from the release after the state changed).
 //
 // Each next fix, in every state:
 //   quality  its gain g (RTK fixed highest, RTK float lower, DGPS lower still,
@@ -31,35 +31,16 @@
 //   With a gain g per fix at a fix rate f the position error decays with time
 //   constant 1/(f·g): 0.25 s for RTK fixed at 20 Hz and the default 0.2.
 //
-// Input: set_fix() or a port (rt::RateTransition<GpsFix>*, a fresh sequence
+// Input: set_fix() or a port (rt::RateTransition<msg::GpsFix>*, a fresh sequence
 // number being a fresh fix).
 #include <cstdint>
 
 #include "machines/dead_reckoning/dead_reckoning.hpp"
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
+#include "msg/messages.hpp"
 
 namespace ugv::dead_reckoning {
-
-// The NMEA GGA fix quality indicator.
-enum class FixQuality : uint8_t {
-  Invalid = 0,
-  Single = 1,
-  Dgps = 2,
-  Pps = 3,
-  RtkFixed = 4,
-  RtkFloat = 5,
-  Estimated = 6,
-  Manual = 7,
-  Simulated = 8,
-};
-
-struct GpsFix {
-  double x_m = 0.0;  // NF
-  double y_m = 0.0;
-  FixQuality quality = FixQuality::Invalid;
-  uint32_t sample_tick = 0;  // base tick at which it was measured (master's clock)
-};
 
 struct GpsAidingParams {
   double gain_rtk_fixed = 0.2;
@@ -91,15 +72,17 @@ class GpsAiding final : public rt::PolledMachine<GpsAiding, GpsAidingState> {
                      const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::NoFix), dr_(&dead_reckoning), params_(params) {}
 
-  void connect(rt::RateTransition<GpsFix>* fixes) { fixes_in_ = fixes; }
-  void set_fix(const GpsFix& fix) {
+  // Fixes on the master's clock (or set_fix() without a port).
+  rt::In<msg::GpsFix> fixes;
+  static constexpr auto kInputs = rt::inputs(&GpsAiding::fixes);
+  void set_fix(const msg::GpsFix& fix) {
     fix_ = fix;
     pending_ = true;
   }
 
   // The gain and noise margin of a fix quality (0 gain: not used).
-  double gain(FixQuality q) const;
-  double margin_m(FixQuality q) const;
+  double gain(msg::FixQuality q) const;
+  double margin_m(msg::FixQuality q) const;
 
   uint32_t accepted() const { return accepted_; }
   uint32_t rejected() const { return rejected_; }  // jumps
@@ -117,19 +100,18 @@ class GpsAiding final : public rt::PolledMachine<GpsAiding, GpsAidingState> {
     return have_last_ && static_cast<int64_t>(static_cast<int32_t>(now_ - last_accept_tick_)) >
                              static_cast<int64_t>(params_.lost_ticks);
   }
-  void process(const GpsFix& fix);
+  void process(const msg::GpsFix& fix);
 
   DeadReckoning* dr_;
   GpsAidingParams params_;
-  rt::RateTransition<GpsFix>* fixes_in_ = nullptr;
   uint32_t fixes_seq_ = 0;
-  GpsFix fix_{};
+  msg::GpsFix fix_{};
   bool pending_ = false;
 
   uint32_t now_ = 0;
   bool accepted_now_ = false;
   bool have_last_ = false;
-  GpsFix last_{};
+  msg::GpsFix last_{};
   uint32_t last_accept_tick_ = 0;
   double last_dx_m_ = 0.0, last_dy_m_ = 0.0;
   uint32_t accepted_ = 0, rejected_ = 0, stale_ = 0, ignored_ = 0;

@@ -9,7 +9,7 @@
 #include <cstdint>
 
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::demo {
 
@@ -25,7 +25,9 @@ class Averager final : public rt::PolledMachine<Averager, AveragerState> {
   explicit Averager(const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::Waiting) {}
 
-  void connect(rt::RateTransition<int32_t>* samples) { samples_in_ = samples; }
+  rt::In<int32_t> samples;
+  static constexpr auto kInputs = rt::inputs(&Averager::samples);
+
   int32_t mean() const { return mean_; }
 
   void on_release();
@@ -35,7 +37,6 @@ class Averager final : public rt::PolledMachine<Averager, AveragerState> {
   bool mean_high() { return mean_ >= 80; }
   bool mean_normal() { return mean_ < 50; }
 
-  rt::RateTransition<int32_t>* samples_in_ = nullptr;
   uint32_t seq_ = 0;
   int32_t history_[4] = {};
   uint32_t count_ = 0;

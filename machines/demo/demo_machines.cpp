@@ -7,20 +7,20 @@ namespace ugv::demo {
 void Sampler::on_release() {
   const uint32_t tick = current_release().tick;
   ++releases_;
-  const int32_t setpoint = setpoint_in_ != nullptr ? setpoint_in_->read(tick).value : 0;
-  const bool heartbeat_on = heartbeat_in_ != nullptr && heartbeat_in_->read(tick).value;
-  if (level_ < setpoint) {
-    level_ = level_ + 2 > setpoint ? setpoint : level_ + 2;
-  } else if (level_ > setpoint) {
-    level_ = level_ - 2 < setpoint ? setpoint : level_ - 2;
+  const int32_t target = setpoint.bound() ? setpoint.read(tick).value : 0;
+  const bool heartbeat_on = heartbeat.bound() && heartbeat.read(tick).value;
+  if (level_ < target) {
+    level_ = level_ + 2 > target ? target : level_ + 2;
+  } else if (level_ > target) {
+    level_ = level_ - 2 < target ? target : level_ - 2;
   }
   value_ = level_ + (heartbeat_on ? 5 : 0);
-  if (value_out_ != nullptr) value_out_->write(tick, value_);
+  value_out.write(tick, value_);
 }
 
 void Averager::on_release() {
-  if (samples_in_ == nullptr) return;
-  const rt::Sample<int32_t>& sample = samples_in_->read(current_release().tick);
+  if (!samples.bound()) return;
+  const rt::Sample<int32_t>& sample = samples.read(current_release().tick);
   seq_ = sample.seq;
   if (seq_ == 0) return;
   history_[count_ % 4] = sample.value;

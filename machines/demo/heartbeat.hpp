@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::demo {
 
@@ -24,7 +24,8 @@ class Heartbeat final : public rt::PolledMachine<Heartbeat, HeartbeatState> {
   explicit Heartbeat(const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::Off) {}
 
-  void connect(rt::RateTransition<bool>* led_out) { led_out_ = led_out; }
+  rt::Out<bool> led;
+
   bool led_on() const { return state() == State::On; }
   uint32_t beats() const { return beats_; }
 
@@ -36,10 +37,9 @@ class Heartbeat final : public rt::PolledMachine<Heartbeat, HeartbeatState> {
   }
   void switch_off() { publish(false); }
   void publish(bool on) {
-    if (led_out_ != nullptr) led_out_->write(current_release().tick, on);
+    led.write(current_release().tick, on);
   }
 
-  rt::RateTransition<bool>* led_out_ = nullptr;
   uint32_t beats_ = 0;
 };
 

@@ -17,7 +17,7 @@ void LineParser::on_item(uint8_t byte) {
       } else if (byte == '\n') {
         if (parse_line()) {
           ++lines_;
-          if (setpoint_out_ != nullptr) setpoint_out_->write(current_release().tick, setpoint_);
+          setpoint_out.write(current_release().tick, setpoint_);
           go(E::line);
         } else {
           ++rejected_;

@@ -15,7 +15,7 @@
 #include <cstdint>
 
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::demo {
 
@@ -43,7 +43,8 @@ class LineParser final : public rt::EventMachine<LineParser, LineState, LineEdge
   explicit LineParser(const char* instance_name = nullptr)
       : EventMachine(instance_name, State::Idle) {}
 
-  void connect(rt::RateTransition<int32_t>* setpoint_out) { setpoint_out_ = setpoint_out; }
+  rt::Out<int32_t> setpoint_out;
+
   void on_item(uint8_t byte);
 
   // The last accepted set point and how many lines were accepted / refused.
@@ -54,7 +55,6 @@ class LineParser final : public rt::EventMachine<LineParser, LineState, LineEdge
  private:
   bool parse_line();
 
-  rt::RateTransition<int32_t>* setpoint_out_ = nullptr;
   char line_[kMaxLine];
   uint8_t length_ = 0;
   int32_t setpoint_ = 0;

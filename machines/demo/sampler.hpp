@@ -9,7 +9,7 @@
 #include <cstdint>
 
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::demo {
 
@@ -25,14 +25,14 @@ class Sampler final : public rt::PolledMachine<Sampler, SamplerState> {
   explicit Sampler(const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::Warmup) {}
 
-  // Ports: the commanded set point (same rate), the heartbeat LED (slower, so
-  // a unit delay) and the sampled value (to a slower reader). Any may be null.
-  void connect(rt::RateTransition<int32_t>* setpoint, rt::RateTransition<bool>* heartbeat,
-               rt::RateTransition<int32_t>* value_out) {
-    setpoint_in_ = setpoint;
-    heartbeat_in_ = heartbeat;
-    value_out_ = value_out;
-  }
+  // The commanded set point (same rate), the heartbeat LED (slower, so a unit
+  // delay) and the sampled value (to a slower reader). An input left unbound
+  // reads as 0 / off.
+  rt::In<int32_t> setpoint;
+  rt::In<bool> heartbeat;
+  rt::Out<int32_t> value_out;
+  static constexpr auto kInputs = rt::inputs(&Sampler::setpoint, &Sampler::heartbeat);
+
   int32_t value() const { return value_; }
 
   void on_release();
@@ -42,9 +42,6 @@ class Sampler final : public rt::PolledMachine<Sampler, SamplerState> {
   bool high() { return value_ >= 95; }
   bool low() { return value_ < 60; }
 
-  rt::RateTransition<int32_t>* setpoint_in_ = nullptr;
-  rt::RateTransition<bool>* heartbeat_in_ = nullptr;
-  rt::RateTransition<int32_t>* value_out_ = nullptr;
   int32_t level_ = 0;
   int32_t value_ = 0;
   uint32_t releases_ = 0;

@@ -11,6 +11,7 @@
 #include "machines/geo/utm.hpp"
 
 #include <cmath>
+#include "msg/units.hpp"
 
 namespace ugv::geo {
 namespace {
@@ -184,7 +185,7 @@ GeoPoint tm_reverse(double x_m, double y_m, double k0) {
     k_gs = std::sqrt(kE2m + kE2 / (1.0 + tau * tau)) * std::hypot(1.0, tau) * r;
   } else {
     // The pole: the limit of the expressions above as φ → 90°.
-    phi = kPi / 2;
+    phi = msg::kPi / 2;
     lam = 0.0;
     gamma_gs = 0.0;
     k_gs = std::sqrt(kE2m) * std::exp(e_atanh_e(1.0));
@@ -266,7 +267,7 @@ GeoStatus utm_reverse(uint8_t zone, Hemisphere hemisphere, double easting_m, dou
   const double x_m = easting_m - kUtmFalseEasting_m;
   const double y_m = northing_m - (hemisphere == Hemisphere::South ? kUtmFalseNorthingSouth_m : 0.0);
   // Beyond a quarter meridian the point would be on the far side of a pole.
-  const double quadrant_m = kUtmScaleOnCentralMeridian * kRectifying_m * (kPi / 2);
+  const double quadrant_m = kUtmScaleOnCentralMeridian * kRectifying_m * (msg::kPi / 2);
   if (std::fabs(x_m) > kUtmFalseEasting_m || std::fabs(y_m) > quadrant_m) return GeoStatus::GridOutOfRange;
   const GeoPoint g = tm_reverse(x_m, y_m, kUtmScaleOnCentralMeridian);
   out.lat_deg = g.lat_deg;

@@ -31,6 +31,7 @@
 // No heap, no exceptions, bounded time: the only loop is Newton's method for the
 // latitude in the reverse direction, capped at kMaxNewtonSteps.
 #include <cstdint>
+#include "msg/units.hpp"
 
 namespace ugv::geo {
 
@@ -97,9 +98,7 @@ GeoStatus utm_forward_in_zone(double lat_deg, double lon_deg, uint8_t zone, Hemi
 // meridian from the equator of the given hemisphere's system.
 GeoStatus utm_reverse(uint8_t zone, Hemisphere hemisphere, double easting_m, double northing_m,
                       Geodetic& out);
-
-inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double deg_to_rad(double deg) { return deg * (kPi / 180.0); }
-inline constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }
+inline constexpr double deg_to_rad(double deg) { return deg * (msg::kPi / 180.0); }
+inline constexpr double rad_to_deg(double rad) { return rad * (180.0 / msg::kPi); }
 
 }  // namespace ugv::geo

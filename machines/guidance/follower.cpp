@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "runtime/fault.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::guidance {
 namespace {
@@ -18,6 +19,9 @@ void Follower::on_release() {
   const rt::Release& r = current_release();
   // The rule the runtime fired last release must be the one predicted then.
   UGV_CHECK(state() == predicted_, static_cast<uint16_t>(state()), static_cast<uint16_t>(predicted_));
+  waypoints_ = waypoints.bound() ? &waypoints.read(r.tick).value : nullptr;
+  vt_ = vt.bound() ? &vt.read(r.tick).value : nullptr;
+  field_ = field.get();
   sense(r);
   update_progress(r);
   // After the progress of the period that ends now has been counted.
@@ -29,19 +33,23 @@ void Follower::on_release() {
   enter(state(), next, fires);
   compute_command(next, r.tick);
   predicted_ = next;
-  if (command_out_ != nullptr) command_out_->write(r.tick, command_);
+  command_.mode = next == State::Pursue   ? msg::GuidanceMode::Pursue
+                  : next == State::Skirt  ? msg::GuidanceMode::Skirt
+                  : next == State::Escape ? msg::GuidanceMode::Escape
+                                          : msg::GuidanceMode::Stopped;
+  command_out.write(r.tick, command_);
 }
 
 void Follower::sense(const rt::Release& r) {
   Sensed s{};
   s.clearance_m = kFarClearanceM;
-  if (pose_in_ != nullptr) {
-    const Pose& pose = pose_in_->read(r.tick).value;
-    s.pose_ok = pose.valid && finite(pose.p_nf_m) && std::isfinite(pose.heading_rad) &&
-                fresh(r.tick, pose.stamp_tick, ticks_from_s(params_.pose_max_age_s, params_.base_tick_s));
+  if (pose.bound()) {
+    const msg::Pose& p = pose.read(r.tick).value;
+    s.pose_ok = p.valid && finite(p.position_m()) && std::isfinite(p.heading_rad) &&
+                fresh(r.tick, p.stamp_tick, ticks_from_s(params_.pose_max_age_s, params_.base_tick_s));
     if (s.pose_ok) {
-      s.p_nf_m = pose.p_nf_m;
-      s.heading_rad = pose.heading_rad;
+      s.p_nf_m = p.position_m();
+      s.heading_rad = p.heading_rad;
     }
   }
   s.stop = waypoints_ != nullptr && waypoints_->stop;
@@ -182,30 +190,30 @@ double Follower::cruise_factor() const {
 }
 
 void Follower::compute_command(State next, uint32_t tick) {
-  GuidanceCommand c{};
+  msg::GuidanceCommand c{};
   c.stamp_tick = tick;
   c.stop = sensed_.stop;
   c.valid = true;
   // Standing still: hold the heading the vehicle has (no turning on the spot
   // towards a target it is not going to drive to).
-  c.heading_rad = sensed_.pose_ok ? wrap_pi(sensed_.heading_rad) : command_.heading_rad;
+  c.heading_rad = sensed_.pose_ok ? msg::wrap_pi(sensed_.heading_rad) : command_.heading_rad;
   c.speed_mps = 0.0;
   const bool at_vt = sensed_.vt_distance_m < params_.vt_proximity_m;
   switch (next) {
     case State::Pursue:
       if (!at_vt) {
-        c.heading_rad = wrap_pi(sensed_.vt_bearing_rad);
+        c.heading_rad = msg::wrap_pi(sensed_.vt_bearing_rad);
         c.speed_mps = params_.cruise_speed_mps * cruise_factor();
       }
       break;
     case State::Skirt:
       if (!at_vt) {
-        c.heading_rad = wrap_pi(skirt_heading());
+        c.heading_rad = msg::wrap_pi(skirt_heading());
         c.speed_mps = params_.cruise_speed_mps * cruise_factor();
       }
       break;
     case State::Escape:
-      c.heading_rad = wrap_pi(sensed_.flat ? least_exposure_heading() : heading_of(-sensed_.grad));
+      c.heading_rad = msg::wrap_pi(sensed_.flat ? least_exposure_heading() : heading_of(-sensed_.grad));
       c.speed_mps = params_.escape_speed_mps;
       break;
     case State::Hold:
@@ -228,7 +236,7 @@ double Follower::skirt_heading() {
   }
   sweep_known_ = false;
   if (k < 0) return least_exposure_heading();
-  return sensed_.vt_bearing_rad + static_cast<double>(side_) * (2.0 * kPi * k / skirt_step_count());
+  return sensed_.vt_bearing_rad + static_cast<double>(side_) * (2.0 * msg::kPi * k / skirt_step_count());
 }
 
 uint8_t Follower::skirt_step_count() const {
@@ -246,7 +254,7 @@ int Follower::sweep_steps(int8_t side, int& open_steps) const {
   const double level = params_.skirt_level_fraction * f_r;
   const uint8_t n = skirt_step_count();
   for (uint8_t k = 0; k < n; ++k) {
-    const double highest = ray_highest(sensed_.vt_bearing_rad + static_cast<double>(side) * (2.0 * kPi * k / n), f_r);
+    const double highest = ray_highest(sensed_.vt_bearing_rad + static_cast<double>(side) * (2.0 * msg::kPi * k / n), f_r);
     if (!(highest < f_r)) continue;
     if (open_steps < 0) open_steps = k;
     if (highest < level) return k;
@@ -283,7 +291,7 @@ double Follower::least_exposure_heading() const {
   double best_score = 0.0;
   double best_offset = 0.0;
   for (uint8_t k = 0; k < k_count; ++k) {
-    const double offset = wrap_pi(2.0 * kPi * k / k_count);
+    const double offset = msg::wrap_pi(2.0 * msg::kPi * k / k_count);
     const double psi = beta + offset;
     const Eigen::Vector2d u = heading_vector(psi);
     double score = 0.0;

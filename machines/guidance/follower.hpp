@@ -77,7 +77,7 @@
 #include "machines/guidance/threat_field.hpp"
 #include "machines/guidance/types.hpp"
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::guidance {
 
@@ -120,17 +120,15 @@ class Follower final : public rt::PolledMachine<Follower, FollowerState> {
 
   // Any of them may be null: no pose or no VT holds the vehicle; no field is an
   // empty map; no output channel leaves command() as the only output.
-  void connect(rt::RateTransition<Pose>* pose, const WaypointStatus* waypoints, const VtStatus* vt,
-               const ThreatField* field, rt::RateTransition<GuidanceCommand>* command_out) {
-    pose_in_ = pose;
-    waypoints_ = waypoints;
-    vt_ = vt;
-    field_ = field;
-    command_out_ = command_out;
-  }
-  void set_field(const ThreatField* field) { field_ = field; }
+  rt::In<msg::Pose> pose;
+  rt::In<msg::WaypointStatus> waypoints;
+  rt::In<msg::VtStatus> vt;
+  rt::Uses<ThreatField> field;
+  rt::Out<msg::GuidanceCommand> command_out;
+  static constexpr auto kInputs =
+      rt::inputs(&Follower::pose, &Follower::waypoints, &Follower::vt, &Follower::field);
 
-  const GuidanceCommand& command() const { return command_; }
+  const msg::GuidanceCommand& command() const { return command_; }
   const FollowerParams& params() const { return params_; }
   // +1: the restricted area is kept on the vehicle's left (passed on its right,
   // the vehicle turning clockwise around it); −1 the mirror; 0 not skirting.
@@ -204,14 +202,13 @@ class Follower final : public rt::PolledMachine<Follower, FollowerState> {
   PlanKey plan_key() const;
 
   FollowerParams params_;
-  rt::RateTransition<Pose>* pose_in_ = nullptr;
-  const WaypointStatus* waypoints_ = nullptr;
-  const VtStatus* vt_ = nullptr;
+  // This release's view of the inputs (null where unbound).
+  const msg::WaypointStatus* waypoints_ = nullptr;
+  const msg::VtStatus* vt_ = nullptr;
   const ThreatField* field_ = nullptr;
-  rt::RateTransition<GuidanceCommand>* command_out_ = nullptr;
 
   Sensed sensed_{};
-  GuidanceCommand command_{};
+  msg::GuidanceCommand command_{};
   State predicted_ = State::Hold;
   int8_t side_ = 0;
   int sweep_steps_ = -1;       // of the side chosen in this release's enter(), or −1

@@ -7,11 +7,13 @@ namespace ugv::guidance {
 void VirtualTarget::on_release() {
   const rt::Release& r = current_release();
   pose_ok_ = false;
-  if (pose_in_ != nullptr) {
-    const Pose& pose = pose_in_->read(r.tick).value;
-    pose_ok_ = pose.valid && finite(pose.p_nf_m) &&
-               fresh(r.tick, pose.stamp_tick, ticks_from_s(params_.pose_max_age_s, params_.base_tick_s));
-    if (pose_ok_) vehicle_nf_m_ = pose.p_nf_m;
+  waypoints_ = waypoints.bound() ? &waypoints.read(r.tick).value : nullptr;
+  field_ = field.get();
+  if (pose.bound()) {
+    const msg::Pose& p = pose.read(r.tick).value;
+    pose_ok_ = p.valid && finite(p.position_m()) &&
+               fresh(r.tick, p.stamp_tick, ticks_from_s(params_.pose_max_age_s, params_.base_tick_s));
+    if (pose_ok_) vehicle_nf_m_ = p.position_m();
   }
   mission_active_ = waypoints_ != nullptr && waypoints_->active;
   mission_done_ = waypoints_ != nullptr && waypoints_->stop;
@@ -29,6 +31,7 @@ void VirtualTarget::on_release() {
   hidden_ = hidden();
   slack_ = pose_ok_ &&
            (status_.p_nf_m - vehicle_nf_m_).norm() <= params_.leash_m - params_.leash_hysteresis_m;
+  status_out.write(r.tick, status_);
 }
 
 // Moves towards the current waypoint by the step of one release, shortened so
@@ -95,6 +98,7 @@ void VirtualTarget::hold_at_leash() { publish(State::Leashed); }
 void VirtualTarget::publish(State next) {
   status_.active = next == State::Moving || next == State::Waiting || next == State::Leashed;
   status_.waiting = next == State::Waiting;
+  status_out.write(current_release().tick, status_);
 }
 
 }  // namespace ugv::guidance

@@ -40,7 +40,7 @@
 #include "machines/guidance/threat_field.hpp"
 #include "machines/guidance/types.hpp"
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::guidance {
 
@@ -67,14 +67,16 @@ class VirtualTarget final : public rt::PolledMachine<VirtualTarget, VtState> {
                          const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::Idle), params_(params) {}
 
-  void connect(const WaypointStatus* waypoints, rt::RateTransition<Pose>* pose,
-               const ThreatField* field = nullptr) {
-    waypoints_ = waypoints;
-    pose_in_ = pose;
-    field_ = field;
-  }
+  // The mission (none: idle), the pose (none: never starts) and the map whose
+  // restricted areas hide the target (none: an empty map).
+  rt::In<msg::WaypointStatus> waypoints;
+  rt::In<msg::Pose> pose;
+  rt::Uses<ThreatField> field;
+  // Written at every release.
+  rt::Out<msg::VtStatus> status_out;
+  static constexpr auto kInputs = rt::inputs(&VirtualTarget::waypoints, &VirtualTarget::pose, &VirtualTarget::field);
 
-  const VtStatus& status() const { return status_; }
+  const msg::VtStatus& status() const { return status_; }
   const Eigen::Vector2d& position() const { return status_.p_nf_m; }
   const VirtualTargetParams& params() const { return params_; }
 
@@ -97,8 +99,8 @@ class VirtualTarget final : public rt::PolledMachine<VirtualTarget, VtState> {
   bool hidden() const;
 
   VirtualTargetParams params_;
-  const WaypointStatus* waypoints_ = nullptr;
-  rt::RateTransition<Pose>* pose_in_ = nullptr;
+  // This release's view of the mission (null without one).
+  const msg::WaypointStatus* waypoints_ = nullptr;
   const ThreatField* field_ = nullptr;
   Eigen::Vector2d vehicle_nf_m_{0.0, 0.0};
   Eigen::Vector2d target_nf_m_{0.0, 0.0};  // the waypoint being run to
@@ -113,7 +115,7 @@ class VirtualTarget final : public rt::PolledMachine<VirtualTarget, VtState> {
   bool target_changed_ = false;
   bool slack_ = false;
   bool hidden_ = false;  // the line from the vehicle to the target crosses a restricted area
-  VtStatus status_{};
+  msg::VtStatus status_{};
 };
 
 inline constexpr rt::Rule<VirtualTarget, VtState> VirtualTarget::kTable[8] = {

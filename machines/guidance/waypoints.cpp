@@ -15,14 +15,14 @@ bool Waypoints::load(const Eigen::Vector2d* points_nf_m, uint8_t count) {
 
 void Waypoints::on_release() {
   reached_ = false;
-  if (pending_ || state() != State::Active || pose_in_ == nullptr) return;
+  if (pending_ || state() != State::Active || !pose.bound()) return;
   const rt::Release& r = current_release();
-  const Pose& pose = pose_in_->read(r.tick).value;
-  if (!pose.valid || !finite(pose.p_nf_m) ||
-      !fresh(r.tick, pose.stamp_tick, ticks_from_s(params_.pose_max_age_s, params_.base_tick_s))) {
+  const msg::Pose& p = pose.read(r.tick).value;
+  if (!p.valid || !finite(p.position_m()) ||
+      !fresh(r.tick, p.stamp_tick, ticks_from_s(params_.pose_max_age_s, params_.base_tick_s))) {
     return;
   }
-  reached_ = (pose.p_nf_m - list_[index_]).norm() <= params_.proximity_m;
+  reached_ = (p.position_m() - list_[index_]).norm() <= params_.proximity_m;
 }
 
 void Waypoints::begin_mission() {
@@ -46,6 +46,7 @@ void Waypoints::publish(bool stop) {
   status_.generation = generation_;
   status_.stop = stop;
   status_.active = !stop;
+  status_out.write(current_release().tick, status_);
 }
 
 }  // namespace ugv::guidance

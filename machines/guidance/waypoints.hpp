@@ -23,7 +23,7 @@
 
 #include "machines/guidance/types.hpp"
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::guidance {
 
@@ -47,13 +47,16 @@ class Waypoints final : public rt::PolledMachine<Waypoints, WaypointsState> {
                      const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::Empty), params_(params) {}
 
-  void connect(rt::RateTransition<Pose>* pose) { pose_in_ = pose; }
+  rt::In<msg::Pose> pose;
+  // Written whenever the mission's state changes.
+  rt::Out<msg::WaypointStatus> status_out;
+  static constexpr auto kInputs = rt::inputs(&Waypoints::pose);
 
   // Replaces the mission; status() follows at the next release. Refused (false, nothing
   // changes) for an empty list, more than kCapacity points or a non-finite point.
   bool load(const Eigen::Vector2d* points_nf_m, uint8_t count);
 
-  const WaypointStatus& status() const { return status_; }
+  const msg::WaypointStatus& status() const { return status_; }
   const WaypointsParams& params() const { return params_; }
   uint8_t count() const { return count_; }
   const Eigen::Vector2d& waypoint(uint8_t i) const { return list_[i < kCapacity ? i : 0]; }
@@ -70,14 +73,13 @@ class Waypoints final : public rt::PolledMachine<Waypoints, WaypointsState> {
   void publish(bool stop);
 
   WaypointsParams params_;
-  rt::RateTransition<Pose>* pose_in_ = nullptr;
   Eigen::Vector2d list_[kCapacity];
   uint8_t count_ = 0;
   uint8_t index_ = 0;
   uint16_t generation_ = 0;
   bool pending_ = false;
   bool reached_ = false;  // this release: the vehicle is inside the current one's circle
-  WaypointStatus status_{};
+  msg::WaypointStatus status_{};
 };
 
 inline constexpr rt::Rule<Waypoints, WaypointsState> Waypoints::kTable[5] = {

@@ -4,11 +4,12 @@
 
 #include <Eigen/LU>
 #include <Eigen/Core>
+#include "msg/units.hpp"
 
 namespace ugv::mapper {
 
 namespace {
-constexpr double kStepRad = 2.0 * 3.14159265358979323846 / kStepsPerRevolution;
+constexpr double kStepRad = msg::kTwoPi / msg::kStepsPerRevolution;
 
 double hypot2(double x, double y) { return std::sqrt(x * x + y * y); }
 }  // namespace
@@ -25,7 +26,7 @@ const char* fit_status_name(FitStatus s) {
   return "?";
 }
 
-uint16_t segment_scan(const Scan& scan, const ScanPoints& points, const SegmentConfig& config,
+uint16_t segment_scan(const msg::Scan& scan, const ScanPoints& points, const SegmentConfig& config,
                       Segment* out, uint16_t capacity, uint16_t& dropped) {
   uint16_t n = 0;
   dropped = 0;
@@ -336,7 +337,7 @@ uint16_t wall_pieces(const ScanPoints& points, const Segment& seg, double piece_
 
 }  // namespace
 
-uint16_t breakpoint_observations(const Scan& scan, const ScanPoints& points,
+uint16_t breakpoint_observations(const msg::Scan& scan, const ScanPoints& points,
                                  const ClusterConfig& config, Observation* out,
                                  uint16_t capacity, ClusterStats& stats) {
   stats = ClusterStats{};

@@ -27,8 +27,9 @@
 //    the boundary is what lets a circle grow along a wall without bound.
 #include <cstdint>
 
-#include "machines/mapper/scan.hpp"
+#include "msg/scan.hpp"
 #include "machines/mapper/scan_points.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::mapper {
 
@@ -39,14 +40,14 @@ struct Segment {
 };
 
 struct SegmentConfig {
-  double lambda_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  double lambda_rad = 10.0 * msg::kPi / 180.0;
   double sigma_r_m = 0.01;  // URG-04LX: 10 mm
   uint16_t min_points = 3;  // fewer returns are noise, not an obstacle
 };
 
 // Splits the valid returns of a scan into segments; at most `capacity` segments
 // with at least min_points returns are written, the rest counted in `dropped`.
-uint16_t segment_scan(const Scan& scan, const ScanPoints& points, const SegmentConfig& config,
+uint16_t segment_scan(const msg::Scan& scan, const ScanPoints& points, const SegmentConfig& config,
                       Segment* out, uint16_t capacity, uint16_t& dropped);
 
 enum class FitStatus : uint8_t {
@@ -125,7 +126,7 @@ struct ClusterStats {
 };
 
 // Segments, fits and turns a scan's points into observations (at most capacity).
-uint16_t breakpoint_observations(const Scan& scan, const ScanPoints& points,
+uint16_t breakpoint_observations(const msg::Scan& scan, const ScanPoints& points,
                                  const ClusterConfig& config, Observation* out,
                                  uint16_t capacity, ClusterStats& stats);
 

@@ -19,8 +19,8 @@ Mapper::Mapper(const pose_history::PoseHistory& history, const MapperConfig& con
 void Mapper::on_release() {
   if (quiet_releases_ < UINT16_MAX) ++quiet_releases_;
   if (state() == State::WaitPose && waited_ < UINT16_MAX) ++waited_;
-  if (scans_in_ != nullptr) {
-    const rt::Sample<Scan>& s = scans_in_->read(current_release().tick);
+  if (scans.bound()) {
+    const rt::Sample<msg::Scan>& s = scans.read(current_release().tick);
     // The transfer's sequence number tells a fresh scan from a held one; the
     // scan's own counter tells scans lost before the receiver.
     if (s.seq != 0 && s.seq != last_transfer_seq_) {
@@ -35,15 +35,30 @@ void Mapper::on_release() {
       waited_ = 0;
     }
   }
-  if (!pending_) return;
-  coverage_ = scan_coverage(scan_, *history_);
-  if (coverage_ == TransformStatus::BadScan) {
-    ++stats_.scans_bad;
-    pending_ = false;
-  } else if (coverage_ == TransformStatus::TooOld) {
-    ++stats_.scans_too_old;
-    pending_ = false;
+  if (pending_) {
+    coverage_ = scan_coverage(scan_, *history_);
+    if (coverage_ == TransformStatus::BadScan) {
+      ++stats_.scans_bad;
+      pending_ = false;
+    } else if (coverage_ == TransformStatus::TooOld) {
+      ++stats_.scans_too_old;
+      pending_ = false;
+    }
   }
+  publish_stamps();
+}
+
+void Mapper::publish_stamps() {
+  const uint32_t tick = current_release().tick;
+  msg::SensorStamps s;
+  if (map_fixed_) {
+    s.scan_seen = true;
+    s.scan_tick = tick;
+  } else {
+    s.scan_seen = stats_.scans_mapped != 0;
+    s.scan_tick = msg::tick_of_local_us(tick, last_mapped_start_us_);
+  }
+  stamps.write(tick, s);
 }
 
 void Mapper::map() {
@@ -74,6 +89,7 @@ void Mapper::map() {
   stats_.last_points = points_.valid;
   stats_.last_pose_gaps = points_.pose_gaps;
   stats_.last_observations = n;
+  publish_stamps();
 }
 
 void Mapper::rebuild_ptem() {

@@ -42,13 +42,13 @@
 #include <cstdint>
 
 #include "machines/mapper/clusters.hpp"
-#include "machines/mapper/scan.hpp"
+#include "msg/scan.hpp"
 #include "machines/mapper/scan_points.hpp"
 #include "machines/mapper/tracks.hpp"
 #include "machines/pose_history/pose_history.hpp"
 #include "machines/ptem/ptem.hpp"
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::mapper {
 
@@ -102,7 +102,14 @@ class Mapper final : public rt::PolledMachine<Mapper, MapperState> {
   explicit Mapper(const pose_history::PoseHistory& history,
                   const MapperConfig& config = MapperConfig{}, const char* instance_name = nullptr);
 
-  void connect(rt::RateTransition<Scan>* scans_in) { scans_in_ = scans_in; }
+  rt::In<msg::Scan> scans;
+  static constexpr auto kInputs = rt::inputs(&Mapper::scans);
+  // What guidance steers by, and the tracks behind it (the nav slot's readers).
+  rt::Shares<guidance::ThreatField> field{ptem_};
+  rt::Shares<TrackTable> track_table{tracks_};
+  // When the map's newest scan was measured (a map given in advance does not
+  // age): the controller holds the vehicle on a stale map.
+  rt::Out<msg::SensorStamps> stamps;
 
   // A map given in advance (thesis §7.5.1): the PTEM holds these obstacles,
   // grown like mapped ones, and from now on no longer follows the tracks (which
@@ -143,12 +150,12 @@ class Mapper final : public rt::PolledMachine<Mapper, MapperState> {
     pending_ = false;
   }
   void rebuild_ptem();
+  void publish_stamps();
   bool add_obstacle(const Eigen::Vector2d& mu_nf_m, double radius_m);
 
   const pose_history::PoseHistory* history_;
-  rt::RateTransition<Scan>* scans_in_ = nullptr;
   MapperConfig config_;
-  Scan scan_{};
+  msg::Scan scan_{};
   ScanPoints points_{};
   Observation observations_[kMaxObservations] = {};
   TrackTable tracks_;

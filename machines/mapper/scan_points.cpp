@@ -3,14 +3,15 @@
 #include <cmath>
 
 #include "machines/guidance/types.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::mapper {
 
 using pose_history::Lookup;
-using pose_history::PoseEstimate;
+using msg::Pose;
 
 namespace {
-constexpr double kStepRad = 2.0 * 3.14159265358979323846 / kStepsPerRevolution;
+constexpr double kStepRad = msg::kTwoPi / msg::kStepsPerRevolution;
 // Time in 1/64 us: a step lasts 100 ms / 1024 = 6250/64 us, so every return's
 // time (at a whole or half step) is a whole number of these.
 constexpr int64_t kUnitsPerUs = 64;
@@ -39,11 +40,11 @@ inline int32_t mul_q30(int32_t a, int32_t q) {
 
 }  // namespace
 
-TransformStatus scan_coverage(const Scan& scan, const pose_history::PoseHistory& history) {
-  if (!scan_header_valid(scan)) return TransformStatus::BadScan;
+TransformStatus scan_coverage(const msg::Scan& scan, const pose_history::PoseHistory& history) {
+  if (!msg::scan_header_valid(scan)) return TransformStatus::BadScan;
   // Whole microseconds around the exact (fractional) first and last times.
-  const double first_off = step_time_offset_us(return_step(scan, 0));
-  const double last_off = step_time_offset_us(return_step(scan, static_cast<uint16_t>(scan.count - 1u)));
+  const double first_off = msg::step_time_offset_us(msg::return_step(scan, 0));
+  const double last_off = msg::step_time_offset_us(msg::return_step(scan, static_cast<uint16_t>(scan.count - 1u)));
   const uint32_t first = scan.start_us + static_cast<uint32_t>(first_off);
   const uint32_t last = scan.start_us + static_cast<uint32_t>(std::ceil(last_off));
   switch (history.covers(first, last)) {
@@ -68,7 +69,7 @@ TransformStatus scan_coverage(const Scan& scan, const pose_history::PoseHistory&
 // called once a scan. Each point is then two 32x32->64 multiplications. The
 // rounding of the Q30 rotations (~1e-9 a return) moves a point at 4 m by
 // under 3 um over a scan.
-TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory& history,
+TransformStatus transform_scan(const msg::Scan& scan, const pose_history::PoseHistory& history,
                                const TransformConfig& config, ScanPoints& out) {
   out.count = 0;
   out.valid = 0;
@@ -83,10 +84,10 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
   const double my = config.mount_y_right_m;
   const bool mounted_off_centre = mx != 0.0 || my != 0.0;
   const uint16_t middle = static_cast<uint16_t>(scan.count / 2u);
-  PoseEstimate mid{};
-  if (history.at(return_time_us(scan, middle), mid) != Lookup::Ok) {
+  msg::Pose mid{};
+  if (history.at(msg::return_time_us(scan, middle), mid) != Lookup::Ok) {
     // The middle fell into a gap: take the first return's pose.
-    history.at(scan.start_us + static_cast<uint32_t>(step_time_offset_us(return_step(scan, 0))), mid);
+    history.at(scan.start_us + static_cast<uint32_t>(msg::step_time_offset_us(msg::return_step(scan, 0))), mid);
   }
   out.sensor_x_m = mid.x_m;
   out.sensor_y_m = mid.y_m;
@@ -100,7 +101,7 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
 
   const uint16_t cluster = scan.cluster_count;
   const int32_t h0 = 2 * scan.first_step + cluster - 1;  // twice the step of return 0
-  const double alpha0 = step_bearing_rad(0.5 * h0);
+  const double alpha0 = msg::step_bearing_rad(0.5 * h0);
   const double d_alpha = -kStepRad * cluster;
   const int64_t d_t = 2 * kUnitsPerHalfStep * cluster;  // between returns, 1/64 us
   const bool one_pose = config.timing == PoseTiming::ScanMiddle || history.size() < 2;
@@ -120,7 +121,7 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
 
   // Pose interval [k, k + 1] of the history, and the time of the current return
   // after entry k.
-  uint16_t k = one_pose ? 0 : history.locate(scan.start_us + static_cast<uint32_t>(step_time_offset_us(0.5 * h0)));
+  uint16_t k = one_pose ? 0 : history.locate(scan.start_us + static_cast<uint32_t>(msg::step_time_offset_us(0.5 * h0)));
   if (!one_pose && k + 1u >= history.size()) k = static_cast<uint16_t>(history.size() - 2u);
   auto span_of = [&](uint16_t j) {
     return static_cast<int64_t>(history.entry(static_cast<uint16_t>(j + 1u)).t_us - history.entry(j).t_us) *
@@ -155,7 +156,7 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
       }
     }
     const uint16_t r_mm = scan.range_mm[i];
-    if (r_mm < kMinValidRangeMm || r_mm > config.max_range_mm) {
+    if (r_mm < msg::kMinValidRangeMm || r_mm > config.max_range_mm) {
       ++out.out_of_range;
     } else if (gap) {
       ++out.pose_gaps;
@@ -170,15 +171,15 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
         double ax = mid.x_m, ay = mid.y_m, dx = 0.0, dy = 0.0;
         d_theta = 0.0;
         if (!one_pose) {
-          const pose_history::Pose& a = history.entry(k);
-          const pose_history::Pose& b = history.entry(static_cast<uint16_t>(k + 1u));
+          const pose_history::PoseRecord& a = history.entry(k);
+          const pose_history::PoseRecord& b = history.entry(static_cast<uint16_t>(k + 1u));
           u0 = static_cast<double>(tk) / static_cast<double>(span);
           ax = a.x_m;
           ay = a.y_m;
           dx = static_cast<double>(b.x_m) - a.x_m;
           dy = static_cast<double>(b.y_m) - a.y_m;
           // Shortest arc between the two headings, as PoseHistory::at.
-          const double turn = pose_history::wrap_angle_rad(static_cast<double>(b.heading_rad) - a.heading_rad);
+          const double turn = msg::wrap_pi(static_cast<double>(b.heading_rad) - a.heading_rad);
           theta = a.heading_rad + turn * u0;
           d_theta = turn * (static_cast<double>(d_t) / static_cast<double>(span));
         }
@@ -191,7 +192,7 @@ TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory
           st = to_q30(std::sin(theta));
           started = true;
         } else {
-          guidance::cos_sin(pose_history::wrap_angle_rad(theta - reached), c, s);
+          guidance::cos_sin(msg::wrap_pi(theta - reached), c, s);
           const int32_t cq = to_q30(c), sq = to_q30(s);
           rotate(cp, sp, cq, sq);
           rotate(ct, st, cq, sq);

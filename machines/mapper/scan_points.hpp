@@ -1,5 +1,5 @@
 #pragma once
-// Scan -> navigation-frame points, each return with the pose of its own time.
+// A scan (msg::Scan) -> navigation-frame points, each return with the pose of its own time.
 //
 // For return i at range r and body bearing alpha (positive right), measured at
 // t_i (scan.hpp), with the vehicle at p_v(t_i), heading theta(t_i) (from X/north
@@ -24,7 +24,7 @@
 // RAM: ScanPoints is 5560 bytes (682 int32 pairs, validity bits, the sensor pose).
 #include <cstdint>
 
-#include "machines/mapper/scan.hpp"
+#include "msg/scan.hpp"
 #include "machines/pose_history/pose_history.hpp"
 
 namespace ugv::mapper {
@@ -52,9 +52,9 @@ enum class TransformStatus : uint8_t {
 struct ScanPoints {
   // NF north and east of return i minus the sensor's position (sensor_x_m,
   // sensor_y_m), micrometres.
-  int32_t x_um[kMaxReturns];
-  int32_t y_um[kMaxReturns];
-  uint32_t valid_bits[(kMaxReturns + 31) / 32];
+  int32_t x_um[msg::kMaxReturns];
+  int32_t y_um[msg::kMaxReturns];
+  uint32_t valid_bits[(msg::kMaxReturns + 31) / 32];
   uint16_t count = 0;         // returns (valid or not), as in the scan
   uint16_t valid = 0;         // returns placed
   uint16_t out_of_range = 0;  // error codes and beyond max_range_mm
@@ -72,9 +72,9 @@ struct ScanPoints {
 };
 
 // Whether the history can place every return of the scan (Ok), or why not.
-TransformStatus scan_coverage(const Scan& scan, const pose_history::PoseHistory& history);
+TransformStatus scan_coverage(const msg::Scan& scan, const pose_history::PoseHistory& history);
 
-TransformStatus transform_scan(const Scan& scan, const pose_history::PoseHistory& history,
+TransformStatus transform_scan(const msg::Scan& scan, const pose_history::PoseHistory& history,
                                const TransformConfig& config, ScanPoints& out);
 
 }  // namespace ugv::mapper

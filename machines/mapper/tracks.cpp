@@ -1,11 +1,12 @@
 #include "machines/mapper/tracks.hpp"
 
 #include <cmath>
+#include "msg/units.hpp"
 
 namespace ugv::mapper {
 
 namespace {
-constexpr double kStepRad = 2.0 * 3.14159265358979323846 / kStepsPerRevolution;
+constexpr double kStepRad = msg::kTwoPi / msg::kStepsPerRevolution;
 }  // namespace
 
 uint8_t TrackTable::confirmed_count() const {
@@ -14,7 +15,7 @@ uint8_t TrackTable::confirmed_count() const {
   return n;
 }
 
-TrackTable::Visibility TrackTable::visibility(double x_m, double y_m, double r_m, const Scan& scan,
+TrackTable::Visibility TrackTable::visibility(double x_m, double y_m, double r_m, const msg::Scan& scan,
                                               const ScanPoints& points) const {
   if (points.count == 0) return Visibility::OutOfView;
   const double dx = x_m - points.sensor_x_m;
@@ -23,25 +24,25 @@ TrackTable::Visibility TrackTable::visibility(double x_m, double y_m, double r_m
   const double near_m = dist - r_m;
   // Inside the circle, or its near side beyond what the sensor reliably sees:
   // no evidence either way.
-  if (near_m < kMinValidRangeMm * 1e-3) return Visibility::OutOfView;
+  if (near_m < msg::kMinValidRangeMm * 1e-3) return Visibility::OutOfView;
   if (near_m > config_.max_range_mm * 1e-3 - config_.fov_range_margin_m) {
     return Visibility::OutOfView;
   }
   const double bearing =
-      pose_history::wrap_angle_rad(std::atan2(dy, dx) - points.sensor_heading_rad);
+      msg::wrap_pi(std::atan2(dy, dx) - points.sensor_heading_rad);
   const double half = std::asin(r_m / dist);
-  const double alpha_first = step_bearing_rad(return_step(scan, 0));  // rightmost
+  const double alpha_first = msg::step_bearing_rad(msg::return_step(scan, 0));  // rightmost
   const double alpha_last =
-      step_bearing_rad(return_step(scan, static_cast<uint16_t>(points.count - 1u)));
+      msg::step_bearing_rad(msg::return_step(scan, static_cast<uint16_t>(points.count - 1u)));
   if (bearing + half > alpha_first || bearing - half < alpha_last) return Visibility::OutOfView;
   // The return looking at the track's centre.
-  const double step = kFrontStep - bearing / kStepRad;
+  const double step = msg::kFrontStep - bearing / kStepRad;
   const double index = (step - scan.first_step - (scan.cluster_count - 1) * 0.5) / scan.cluster_count;
   long i = std::lround(index);
   if (i < 0) i = 0;
   if (i >= points.count) i = points.count - 1;
   const uint16_t r_mm = scan.range_mm[i];
-  const bool in_range = r_mm >= kMinValidRangeMm && r_mm <= config_.max_range_mm;
+  const bool in_range = r_mm >= msg::kMinValidRangeMm && r_mm <= config_.max_range_mm;
   if (in_range && r_mm * 1e-3 < near_m - config_.occlusion_margin_m) return Visibility::Occluded;
   // A return that could not be placed (pose gap) is no evidence of absence.
   if (in_range && !points.is_valid(static_cast<uint16_t>(i))) return Visibility::Occluded;
@@ -167,7 +168,7 @@ void TrackTable::merge_close() {
   }
 }
 
-void TrackTable::update(const Observation* obs, uint16_t n, const Scan& scan,
+void TrackTable::update(const Observation* obs, uint16_t n, const msg::Scan& scan,
                         const ScanPoints& points) {
   ++scan_counter_;
   const double gate2 = config_.gate_m * config_.gate_m;

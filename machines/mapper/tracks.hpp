@@ -35,7 +35,7 @@
 #include <cstdint>
 
 #include "machines/mapper/clusters.hpp"
-#include "machines/mapper/scan.hpp"
+#include "msg/scan.hpp"
 #include "machines/mapper/scan_points.hpp"
 
 namespace ugv::mapper {
@@ -94,7 +94,7 @@ class TrackTable {
   explicit TrackTable(const TrackConfig& config = TrackConfig{}) : config_(config) {}
 
   // One scan: associate and update, fade what was missed, forget, merge.
-  void update(const Observation* obs, uint16_t n, const Scan& scan, const ScanPoints& points);
+  void update(const Observation* obs, uint16_t n, const msg::Scan& scan, const ScanPoints& points);
   void clear() { count_ = 0; }
 
   uint8_t size() const { return count_; }
@@ -107,7 +107,7 @@ class TrackTable {
   // Whether a circle at (x, y, r) should appear in this scan, and if so whether
   // a nearer return hides it: the fade decision, exposed for tests.
   enum class Visibility : uint8_t { OutOfView, Occluded, Visible };
-  Visibility visibility(double x_m, double y_m, double r_m, const Scan& scan,
+  Visibility visibility(double x_m, double y_m, double r_m, const msg::Scan& scan,
                         const ScanPoints& points) const;
 
  private:

@@ -1,4 +1,5 @@
 #include "machines/pose_history/pose_history.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::pose_history {
 
@@ -13,7 +14,7 @@ const char* lookup_name(Lookup l) {
   return "?";
 }
 
-bool PoseHistory::push(const Pose& pose) {
+bool PoseHistory::push(const PoseRecord& pose) {
   // Signed difference: "newer" means less than 2^31 us ahead, across the wrap.
   if (size_ > 0 && static_cast<int32_t>(pose.t_us - newest().t_us) <= 0) {
     ++refused_;
@@ -61,12 +62,12 @@ uint16_t PoseHistory::locate(uint32_t t_us) const {
   return lo;
 }
 
-Lookup PoseHistory::at(uint32_t t_us, PoseEstimate& out) const {
+Lookup PoseHistory::at(uint32_t t_us, msg::Pose& out) const {
   if (size_ == 0) return Lookup::Empty;
   if (static_cast<int32_t>(t_us - oldest().t_us) < 0) return Lookup::TooOld;
   if (static_cast<int32_t>(t_us - newest().t_us) > 0) return Lookup::InFuture;
   const uint16_t lo = locate(t_us);
-  const Pose& a = entry(lo);
+  const PoseRecord& a = entry(lo);
   if (lo + 1u == size_ || a.t_us == t_us) {
     out.x_m = a.x_m;
     out.y_m = a.y_m;
@@ -74,7 +75,7 @@ Lookup PoseHistory::at(uint32_t t_us, PoseEstimate& out) const {
     out.speed_mps = a.speed_mps;
     return Lookup::Ok;
   }
-  const Pose& b = entry(static_cast<uint16_t>(lo + 1u));
+  const PoseRecord& b = entry(static_cast<uint16_t>(lo + 1u));
   const uint32_t interval = b.t_us - a.t_us;
   if (interval > max_interval_us_) return Lookup::Gap;
   const double u = static_cast<double>(t_us - a.t_us) / static_cast<double>(interval);
@@ -82,8 +83,8 @@ Lookup PoseHistory::at(uint32_t t_us, PoseEstimate& out) const {
   out.y_m = a.y_m + u * (static_cast<double>(b.y_m) - a.y_m);
   out.speed_mps = a.speed_mps + u * (static_cast<double>(b.speed_mps) - a.speed_mps);
   // Shortest arc: from 179 deg to -179 deg is +2 deg, not -358 deg.
-  const double turn = wrap_angle_rad(static_cast<double>(b.heading_rad) - a.heading_rad);
-  out.heading_rad = wrap_angle_rad(a.heading_rad + u * turn);
+  const double turn = msg::wrap_pi(static_cast<double>(b.heading_rad) - a.heading_rad);
+  out.heading_rad = msg::wrap_pi(a.heading_rad + u * turn);
   return Lookup::Ok;
 }
 

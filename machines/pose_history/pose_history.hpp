@@ -18,22 +18,13 @@
 // 0.3 urad of heading), so PoseHistoryBuffer<384> (3.84 s at 100 Hz) is 7.7 KiB.
 #include <cstddef>
 #include <cstdint>
+#include "msg/messages.hpp"
 
 namespace ugv::pose_history {
 
-inline constexpr double kPi = 3.14159265358979323846;
-
-// Wraps an angle into (-pi, pi].
-inline double wrap_angle_rad(double a) {
-  // Two steps cover any input within a few turns; the loop bounds the rest.
-  for (int i = 0; i < 64 && a > kPi; ++i) a -= 2.0 * kPi;
-  for (int i = 0; i < 64 && a <= -kPi; ++i) a += 2.0 * kPi;
-  return a;
-}
-
-// One dead-reckoned pose in the navigation frame (DESIGN.md §4: X north, Y east,
-// heading from X towards Y, i.e. clockwise seen from above).
-struct Pose {
+// How the ring keeps a msg::Pose: its time and the four fields interpolation
+// needs, in floats (20 bytes instead of 56). Queries answer a msg::Pose in double.
+struct PoseRecord {
   uint32_t t_us = 0;        // master clock
   float x_m = 0.0f;         // NF north
   float y_m = 0.0f;         // NF east
@@ -41,13 +32,16 @@ struct Pose {
   float speed_mps = 0.0f;   // along the heading, negative when reversing
 };
 
-// An interpolated pose, in double because callers compose it with ranges.
-struct PoseEstimate {
-  double x_m = 0.0;
-  double y_m = 0.0;
-  double heading_rad = 0.0;
-  double speed_mps = 0.0;
-};
+
+inline PoseRecord record_of(const msg::Pose& p) {
+  PoseRecord r;
+  r.t_us = p.stamp_tick * msg::kTickUs;
+  r.x_m = static_cast<float>(p.x_m);
+  r.y_m = static_cast<float>(p.y_m);
+  r.heading_rad = static_cast<float>(p.heading_rad);
+  r.speed_mps = static_cast<float>(p.speed_mps);
+  return r;
+}
 
 enum class Lookup : uint8_t {
   Ok,        // interpolated (or exactly on an entry)
@@ -66,10 +60,10 @@ class PoseHistory {
 
   // Appends a pose; refuses (and counts) one that is not strictly newer than the
   // newest, because a ring out of time order cannot be searched.
-  bool push(const Pose& pose);
+  bool push(const PoseRecord& pose);
 
   // The pose at t_us.
-  Lookup at(uint32_t t_us, PoseEstimate& out) const;
+  Lookup at(uint32_t t_us, msg::Pose& out) const;
   // Whether the whole interval [from_us, to_us] can be interpolated: the first
   // failing end's reason (TooOld is reported before InFuture).
   Lookup covers(uint32_t from_us, uint32_t to_us) const;
@@ -82,14 +76,14 @@ class PoseHistory {
   uint16_t size() const { return size_; }
   uint16_t capacity() const { return capacity_; }
   // Entry k counted from the oldest (k < size()).
-  const Pose& entry(uint16_t k) const { return storage_[index(k)]; }
-  const Pose& oldest() const { return entry(0); }
-  const Pose& newest() const { return entry(static_cast<uint16_t>(size_ - 1u)); }
+  const PoseRecord& entry(uint16_t k) const { return storage_[index(k)]; }
+  const PoseRecord& oldest() const { return entry(0); }
+  const PoseRecord& newest() const { return entry(static_cast<uint16_t>(size_ - 1u)); }
   uint32_t refused() const { return refused_; }
   uint32_t max_interval_us() const { return max_interval_us_; }
 
  protected:
-  PoseHistory(Pose* storage, uint16_t capacity, uint32_t max_interval_us)
+  PoseHistory(PoseRecord* storage, uint16_t capacity, uint32_t max_interval_us)
       : storage_(storage), capacity_(capacity), max_interval_us_(max_interval_us) {}
   ~PoseHistory() = default;
 
@@ -99,7 +93,7 @@ class PoseHistory {
     return static_cast<uint16_t>(i >= capacity_ ? i - capacity_ : i);
   }
 
-  Pose* storage_;
+  PoseRecord* storage_;
   uint16_t capacity_;
   uint16_t head_ = 0;  // storage index of the oldest entry
   uint16_t size_ = 0;
@@ -120,7 +114,7 @@ class PoseHistoryBuffer final : public PoseHistory {
       : PoseHistory(storage_, N, max_interval_us) {}
 
  private:
-  Pose storage_[N];
+  PoseRecord storage_[N];
 };
 
 }  // namespace ugv::pose_history

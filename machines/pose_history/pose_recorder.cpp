@@ -4,15 +4,17 @@ namespace ugv::pose_history {
 
 void PoseRecorder::on_release() {
   pushed_ = false;
-  if (pose_in_ != nullptr) {
-    const rt::Sample<Pose>& s = pose_in_->read(current_release().tick);
-    if (s.seq != 0 && s.seq != last_seq_) {
+  if (pose.bound()) {
+    const rt::Sample<msg::Pose>& s = pose.read(current_release().tick);
+    // Without fresh encoder counts the pose is a guess: it is not history.
+    if (s.seq != 0 && s.seq != last_seq_ && s.value.valid) {
       last_seq_ = s.seq;
-      pushed_ = history_->push(s.value);
+      const PoseRecord record = record_of(s.value);
+      pushed_ = history_->push(record);
       if (!pushed_ && state() == State::Stalled) {
         history_->clear();
         ++restarts_;
-        pushed_ = history_->push(s.value);
+        pushed_ = history_->push(record);
       }
     }
   }

@@ -16,7 +16,7 @@
 
 #include "machines/pose_history/pose_history.hpp"
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::pose_history {
 
@@ -35,7 +35,10 @@ class PoseRecorder final : public rt::PolledMachine<PoseRecorder, RecorderState>
         history_(&history),
         stall_releases_(stall_releases) {}
 
-  void connect(rt::RateTransition<Pose>* pose_in) { pose_in_ = pose_in; }
+  // Dead reckoning's pose: each new valid one goes into the history (on the
+  // master's clock in microseconds, tick · kTickUs).
+  rt::In<msg::Pose> pose;
+  static constexpr auto kInputs = rt::inputs(&PoseRecorder::pose);
 
   // Whether the history is being fed (guidance and safety stop on a stalled pose).
   bool fresh() const { return state() == State::Recording; }
@@ -48,7 +51,6 @@ class PoseRecorder final : public rt::PolledMachine<PoseRecorder, RecorderState>
   bool stalled() { return quiet_releases_ >= stall_releases_; }
 
   PoseHistory* history_;
-  rt::RateTransition<Pose>* pose_in_ = nullptr;
   uint16_t stall_releases_;
   uint16_t quiet_releases_ = 0;
   uint32_t last_seq_ = 0;

@@ -1,11 +1,11 @@
 #include "machines/ptem/ptem.hpp"
 
 #include <cmath>
+#include "msg/units.hpp"
 
 namespace ugv::ptem {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kE = 2.71828182845904523536;
 // Far Gaussians are skipped: exp(-60) = 8.8e-27 of a peak cannot move f across
 // any sensible f_r, and exp() is the expensive part on a processor without FPU.
@@ -21,10 +21,10 @@ const char* solve_status_name(SolveStatus s) {
   return "?";
 }
 
-double max_boundary_radius_m(double f_r) { return 1.0 / std::sqrt(kPi * kE * f_r); }
+double max_boundary_radius_m(double f_r) { return 1.0 / std::sqrt(msg::kPi * kE * f_r); }
 
 double boundary_radius_m(double sigma2_m2, double f_r) {
-  const double q = 1.0 / (2.0 * kPi * sigma2_m2 * f_r);  // peak / f_r
+  const double q = 1.0 / (2.0 * msg::kPi * sigma2_m2 * f_r);  // peak / f_r
   if (!(q > 1.0)) return 0.0;
   return std::sqrt(2.0 * sigma2_m2 * std::log(q));
 }
@@ -54,7 +54,7 @@ SolveStatus solve_sigma2(double rho_m, double f_r, double& sigma2_m2, double hin
   if (!(rho_m > 0.0) || !(f_r > 0.0) || !std::isfinite(rho_m) || !std::isfinite(f_r)) {
     return SolveStatus::BadInput;
   }
-  const double k = kPi * f_r * rho_m * rho_m;
+  const double k = msg::kPi * f_r * rho_m * rho_m;
   if (!(k > 0.0) || !std::isfinite(k)) return SolveStatus::BadInput;
   if (k > 1.0 / kE) return SolveStatus::NoSolution;
   const double ln_k = std::log(k);
@@ -62,7 +62,7 @@ SolveStatus solve_sigma2(double rho_m, double f_r, double& sigma2_m2, double hin
   double hi = -1.0;
   // Start from the asymptote of W_-1 for small k, clamped into the bracket.
   // or from a nearby solution (the same obstacle's last one: a step or two).
-  double L = hint_sigma2_m2 > 0.0 ? std::log(2.0 * kPi * f_r * hint_sigma2_m2)
+  double L = hint_sigma2_m2 > 0.0 ? std::log(2.0 * msg::kPi * f_r * hint_sigma2_m2)
                                   : ln_k - std::log(-ln_k < 1.0 ? 1.0 : -ln_k);
   if (!(L > lo && L < hi)) L = 0.5 * (lo + hi);
   for (int i = 0; i < 200; ++i) {
@@ -80,7 +80,7 @@ SolveStatus solve_sigma2(double rho_m, double f_r, double& sigma2_m2, double hin
     L = next;
     if (std::fabs(step) <= 1e-15 * std::fabs(L) || hi - lo <= 1e-15 * std::fabs(L)) break;
   }
-  sigma2_m2 = std::exp(L) / (2.0 * kPi * f_r);
+  sigma2_m2 = std::exp(L) / (2.0 * msg::kPi * f_r);
   return SolveStatus::Ok;
 }
 
@@ -110,7 +110,7 @@ AddStatus Ptem::add(const Eigen::Vector2d& mu_nf_m, double rho_m) {
   g.mu_y_m = mu_nf_m.y();
   g.sigma2_m2 = s;
   g.rho_m = rho_m;
-  g.peak = 1.0 / (2.0 * kPi * s);
+  g.peak = 1.0 / (2.0 * msg::kPi * s);
   g.inv_two_s = 1.0 / (2.0 * s);
   return AddStatus::Ok;
 }

@@ -49,11 +49,12 @@ void PwmOut::drive_side(double omega_radps, int8_t& direction, double& forward, 
 }
 
 void PwmOut::on_release() {
-  enabled_ = wheels_ != nullptr && wheels_->enable;
-  PwmDuty out{};
+  const msg::WheelCommand w = wheels.bound() ? wheels.read(current_release().tick).value : msg::WheelCommand{};
+  enabled_ = w.enable;
+  msg::PwmDuty out{};
   if (enabled_) {
-    drive_side(wheels_->right_radps, right_direction_, out.duty[kRightForward], out.duty[kRightBack]);
-    drive_side(wheels_->left_radps, left_direction_, out.duty[kLeftForward], out.duty[kLeftBack]);
+    drive_side(w.right_radps, right_direction_, out.duty[msg::kRightForward], out.duty[msg::kRightBack]);
+    drive_side(w.left_radps, left_direction_, out.duty[msg::kLeftForward], out.duty[msg::kLeftBack]);
   } else {
     left_direction_ = 0;
     right_direction_ = 0;

@@ -23,19 +23,15 @@
 
 #include "machines/controller/tank_controller.hpp"
 #include "runtime/machine.hpp"
+#include "runtime/port.hpp"
+#include "msg/messages.hpp"
 
 namespace ugv::pwm {
-
-enum Channel : uint8_t { kRightForward = 0, kRightBack = 1, kLeftForward = 2, kLeftBack = 3, kChannels = 4 };
-
-struct PwmDuty {
-  double duty[kChannels] = {0.0, 0.0, 0.0, 0.0};  // 0 … 1
-};
 
 // The board's PWM outputs.
 class PwmSink {
  public:
-  virtual void set_duty(const PwmDuty& duty) = 0;
+  virtual void set_duty(const msg::PwmDuty& duty) = 0;
 
  protected:
   ~PwmSink() = default;
@@ -62,12 +58,13 @@ class PwmOut final : public rt::PolledMachine<PwmOut, PwmOutState> {
   explicit PwmOut(const PwmOutParams& params = PwmOutParams{}, const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::Off), params_(params) {}
 
-  void connect(const controller::WheelCommand* wheels, PwmSink* sink) {
-    wheels_ = wheels;
-    sink_ = sink;
-  }
+  // The controller's wheel speeds (an unbound input holds the vehicle) and
+  // the board's outputs (none: the duties are only computed).
+  rt::In<msg::WheelCommand> wheels;
+  static constexpr auto kInputs = rt::inputs(&PwmOut::wheels);
+  void set_sink(PwmSink* sink) { sink_ = sink; }
 
-  const PwmDuty& duty() const { return duty_; }
+  const msg::PwmDuty& duty() const { return duty_; }
   uint32_t invalid_inputs() const { return invalid_; }
   uint32_t reversals() const { return reversals_; }
 
@@ -80,9 +77,8 @@ class PwmOut final : public rt::PolledMachine<PwmOut, PwmOutState> {
   void drive_side(double omega_radps, int8_t& direction, double& forward, double& back);
 
   PwmOutParams params_;
-  const controller::WheelCommand* wheels_ = nullptr;
   PwmSink* sink_ = nullptr;
-  PwmDuty duty_{};
+  msg::PwmDuty duty_{};
   bool enabled_ = false;
   int8_t left_direction_ = 0;
   int8_t right_direction_ = 0;

@@ -5,6 +5,7 @@
 // machines/scip/README.md explains each with a worked example.
 #include <cstddef>
 #include <cstdint>
+#include "msg/units.hpp"
 
 namespace ugv::scip {
 
@@ -60,7 +61,7 @@ inline constexpr uint16_t kMinRange_mm = 20;
 inline constexpr uint32_t kTimestampMask = 0xFFFFFF;  // the sensor's 24-bit ms timer
 
 // One step: 2π/1024 rad (0.3516°).
-inline constexpr float kStepAngle_rad = static_cast<float>(2.0 * 3.14159265358979323846 / kStepsPerRevolution);
+inline constexpr float kStepAngle_rad = static_cast<float>(msg::kTwoPi / kStepsPerRevolution);
 
 // Bearing of a step in the body frame (DESIGN.md §4: positive to the right).
 // The sensor counts steps counter-clockwise seen from above, so steps above the

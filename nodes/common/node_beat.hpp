@@ -20,12 +20,9 @@
 #include "machines/can/message_map.hpp"
 #include "machines/can/signal_codec.hpp"
 #include "runtime/machine.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::nodes {
-
-// Microseconds per base tick: the node clock carried on the bus is the base tick
-// count times this (the boards run SysTick at 1 kHz).
-inline constexpr uint32_t kTickUs = 1000;
 
 namespace detail {
 // One byte of a signal: the bits of `raw` that land in data[Byte], with every
@@ -58,17 +55,6 @@ inline void put(can::CanFrame& f, uint64_t raw) {
   constexpr size_t kBytes = (Start + Length - 1) / 8 - Start / 8 + 1;
   detail::put_bytes<Start, Length>(f.data, raw, std::make_index_sequence<kBytes>{});
 }
-
-// Static storage for an object that start() constructs in place: zero-filled
-// (.bss) instead of an initialised copy in flash (.data) for objects with
-// non-zero initial members (rings with their vtable, a 1.5 KiB laser scan).
-template <class T>
-union Storage {
-  constexpr Storage() : none{} {}
-  ~Storage() {}
-  char none;
-  T object;
-};
 
 struct NodeCounters {
   uint32_t input_errors = 0;
@@ -118,8 +104,8 @@ class NodeBeat final : public rt::PolledMachine<NodeBeat, BeatState> {
     namespace hbs = can::heartbeat;
     namespace sts = can::node_status;
     hb.dlc = kHeartbeatDlc;
-    hb.time_us = tick * kTickUs;
-    const uint32_t uptime = (tick - first_tick_) / (1000000u / kTickUs);
+    hb.time_us = tick * msg::kTickUs;
+    const uint32_t uptime = (tick - first_tick_) / (1000000u / msg::kTickUs);
     put<hbs::node_time_us.start_bit, hbs::node_time_us.length>(hb, hb.time_us);
     put<hbs::uptime_s.start_bit, hbs::uptime_s.length>(hb, uptime > 65535u ? 65535u : uptime);  // saturates
     put<hbs::seq.start_bit, hbs::seq.length>(hb, beats_ & 0xFFu);                               // wraps

@@ -1,62 +1,81 @@
 #include "nodes/compass/compass_node.hpp"
 
-#include <new>
-
 #include "machines/can/message_map.hpp"
 #include "machines/can/signal_codec.hpp"
 #include "machines/nmea/nmea_parser.hpp"
+#include "runtime/node.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::nodes::compass {
 namespace {
 
-// The CanTx is built before start() knows the board's port, so it sends through
-// this forwarder to whatever port start() was given.
-can::CanPort g_port{};
-bool forward(void*, const can::CanFrame& frame) {
-  return g_port.try_send != nullptr && g_port.try_send(g_port.context, frame);
-}
+// The node object: its machines, the UART ring the board's interrupt fills and
+// the transmit queue. Rebuilt by start().
+class Compass {
+ public:
+  Compass(const rt::SlotDecl (&slots)[3], uint32_t first_tick, can::CanPort port, const Config& config);
 
-Storage<rt::Ring<uint8_t, kUartRing>> g_uart;  // constructed by start()
-rt::Ring<uint8_t, kUartRing>& g_uart_rx = g_uart.object;
-can::CanFrame g_queue[kCanQueue];
-nmea::NmeaParser parser{nmea::Config{}, "compass_nmea"};
-can::CanTx can_tx{g_queue, can::CanPort{nullptr, &forward}, "compass_can_tx"};
-NodeBeat beat{&can_tx, can::id::compass_heartbeat, can::id::compass_status, "compass_beat"};
+  rt::Ring<uint8_t, kUartRing> uart_rx;
+  nmea::NmeaParser parser;
+  can::CanFrame queue[kCanQueue];
+  can::CanTx can_tx;
+  NodeBeat beat{&can_tx, can::id::compass_heartbeat, can::id::compass_status, "compass_beat"};
+  rt::Scheduler<3> scheduler;
+  Config config;
+  uint32_t headings = 0;
+  uint32_t refused = 0;
+
+  // The parser's sink, called while it evaluates the LF of a sentence: packs the
+  // heading at once (nothing else is kept of the sentence).
+  static void on_sentence(void* self, const nmea::Event& event);
+  static NodeCounters node_counters(void* self);
+  static uint8_t node_mode(void* self);
+};
+
+rt::Resident<Compass> node;
 
 // Budgets: the worst release measured on the target (Cortex-M3 at 25 MHz, one
 // instruction a cycle: `ugv pil thesis-obstacle-1`, the whole mission) plus
-// 50 %, rounded up to 10 µs: uart 1 200 instructions (48 µs), can_tx 300
-// (12 µs), heartbeat 525 (21 µs, with the status frame).
+// 50 %, rounded up to 10 µs (docs/performance.md).
 //                      slot     period  phase  budget_us  machines
 constexpr rt::SlotDecl kSlots[] = {
-    {"uart",          1,      0,      80,  {&parser}},
-    {"can_tx",        1,      0,      20,  {&can_tx}},
-    {"heartbeat",   100,      5,      40,  {&beat}},
+    {"uart",          1,      0,      80,  {&node->parser}},
+    {"can_tx",        1,      0,      20,  {&node->can_tx}},
+    {"heartbeat",   100,      5,      40,  {&node->beat}},
 };
-static_assert(rt::valid_schedule(kSlots));
+static_assert(rt::valid_node(kSlots));
 
-rt::Scheduler<3> g_scheduler{kSlots};
+nmea::Config parser_config(const Config& config) {
+  nmea::Config nc;
+  nc.allow_no_checksum = config.allow_no_checksum;
+  return nc;
+}
 
-Config g_config{};
-uint32_t g_headings = 0;
-uint32_t g_refused = 0;
+Compass::Compass(const rt::SlotDecl (&slots)[3], uint32_t first_tick, can::CanPort port, const Config& config)
+    : parser(parser_config(config), "compass_nmea"),
+      can_tx(queue, port, "compass_can_tx"),
+      scheduler(slots),
+      config(config) {
+  parser.set_inbox(&uart_rx, kUartBudget);
+  parser.connect(&Compass::on_sentence, this);
+  beat.configure(first_tick, 10, NodeBeat::Hooks{this, &Compass::node_counters, &Compass::node_mode});
+}
 
-// The parser's sink, called while it evaluates the LF of a sentence: packs the
-// heading at once (nothing else is kept of the sentence).
-void on_sentence(void*, const nmea::Event& event) {
+void Compass::on_sentence(void* self, const nmea::Event& event) {
+  Compass& n = *static_cast<Compass*>(self);
   if (event.outcome != nmea::Outcome::Accepted) return;
   const nmea::Sentence& s = *event.sentence;
   double heading = 0.0;
   uint8_t source = 0;
   if (s.type == nmea::SentenceType::Hdt) {
     if (!s.hdt.has_heading) {
-      ++g_refused;
+      ++n.refused;
       return;
     }
     heading = s.hdt.heading_deg;
   } else if (s.type == nmea::SentenceType::Hdg) {
-    if (!s.hdg.true_heading_deg(g_config.variation_deg, heading)) {
-      ++g_refused;
+    if (!s.hdg.true_heading_deg(n.config.variation_deg, heading)) {
+      ++n.refused;
       return;
     }
     source = s.hdg.has_variation ? 1 : 2;
@@ -73,65 +92,53 @@ void on_sentence(void*, const nmea::Event& event) {
   constexpr uint8_t kDlc = can::message(can::id::compass_heading).dlc;
   namespace ch = can::compass_heading;
   f.dlc = kDlc;
-  f.time_us = s.rx_tick * kTickUs;
+  f.time_us = s.rx_tick * msg::kTickUs;
   put<ch::heading_deg.start_bit, ch::heading_deg.length>(f, static_cast<uint64_t>(raw));
   put<ch::sample_time_us.start_bit, ch::sample_time_us.length>(f, f.time_us);
   put<ch::source.start_bit, ch::source.length>(f, source);
-  can_tx.send(f);
-  ++g_headings;
+  n.can_tx.send(f);
+  ++n.headings;
 }
 
-NodeCounters node_counters(void*) {
+NodeCounters Compass::node_counters(void* self) {
+  const Compass& n = *static_cast<const Compass*>(self);
   NodeCounters c;
-  c.input_errors = parser.rejected();
-  c.can_tx_dropped = can_tx.frames_dropped();
-  c.slot_overruns = g_scheduler.total_overruns();
+  c.input_errors = n.parser.rejected();
+  c.can_tx_dropped = n.can_tx.frames_dropped();
+  c.slot_overruns = n.scheduler.total_overruns();
   return c;
 }
 
-uint8_t node_mode(void*) {
+uint8_t Compass::node_mode(void* self) {
   // Degraded while the bus takes no frames: everything the node measures is stale.
-  return can_tx.state() == can::TxState::Stalled ? 2 : 1;
+  return static_cast<const Compass*>(self)->can_tx.state() == can::TxState::Stalled ? 2 : 1;
 }
 
 }  // namespace
 
 void start(uint32_t first_tick, can::CanPort port, const Config& config) {
-  g_port = port;
-  g_config = config;
-  g_headings = 0;
-  g_refused = 0;
-  // Rebuilt in place (static storage, no heap) so that a restart begins clean.
-  new (&g_uart_rx) rt::Ring<uint8_t, kUartRing>();
-  nmea::Config nc;
-  nc.allow_no_checksum = config.allow_no_checksum;
-  new (&parser) nmea::NmeaParser(nc, "compass_nmea");
-  new (&can_tx) can::CanTx(g_queue, can::CanPort{nullptr, &forward}, "compass_can_tx");
-  new (&beat) NodeBeat(&can_tx, can::id::compass_heartbeat, can::id::compass_status, "compass_beat");
-  parser.set_inbox(&g_uart_rx, kUartBudget);
-  parser.connect(&on_sentence, nullptr);
-  beat.configure(first_tick, 10, NodeBeat::Hooks{nullptr, &node_counters, &node_mode});
-  g_scheduler.start(first_tick);
+  node.start(kSlots, first_tick, port, config).scheduler.start(first_tick);
 }
 
-void run_tick(uint32_t tick, uint32_t now_tick) { g_scheduler.run_tick(tick, now_tick); }
+void run_tick(uint32_t tick, uint32_t now_tick) { node->scheduler.run_tick(tick, now_tick); }
 
-rt::Ring<uint8_t, kUartRing>& uart_rx() { return g_uart_rx; }
+rt::Ring<uint8_t, kUartRing>& uart_rx() { return node->uart_rx; }
 
-rt::SchedulerCore& scheduler() { return g_scheduler; }
+rt::SchedulerCore& scheduler() { return node->scheduler; }
 
 Counters counters() {
+  const Compass& n = *node;
   Counters c;
-  c.headings_sent = g_headings;
-  c.headings_refused = g_refused;
-  c.nmea_accepted = parser.accepted();
-  c.nmea_rejected = parser.rejected();
-  c.nmea_skipped = parser.skipped();
-  c.uart_overflows = g_uart_rx.overflows();
-  c.can_sent = can_tx.frames_sent();
-  c.can_dropped = can_tx.frames_dropped();
-  c.slot_overruns = g_scheduler.total_overruns();
-  c.heartbeats = beat.beats();
+  c.headings_sent = n.headings;
+  c.headings_refused = n.refused;
+  c.nmea_accepted = n.parser.accepted();
+  c.nmea_rejected = n.parser.rejected();
+  c.nmea_skipped = n.parser.skipped();
+  c.uart_overflows = n.uart_rx.overflows();
+  c.can_sent = n.can_tx.frames_sent();
+  c.can_dropped = n.can_tx.frames_dropped();
+  c.slot_overruns = n.scheduler.total_overruns();
+  c.heartbeats = n.beat.beats();
   return c;
 }
 

@@ -57,7 +57,7 @@ void GpsInput::complete(uint8_t quality) {
     ++counters_.no_clock;
     return;
   }
-  const auto q = static_cast<dead_reckoning::FixQuality>(quality);
+  const auto q = static_cast<msg::FixQuality>(quality);
   if (!origin_taken_) {
     const bool origin_quality = (config_.origin_qualities & quality_bit(q)) != 0;
     if (!config_.origin_given && !origin_quality) {
@@ -99,7 +99,7 @@ void GpsInput::on_release() {
     fix_.sample_tick = tick_of_local_us(current_release().tick, fix_local_us_, config_.tick_us);
     last_ = fix_;
     ++counters_.fixes;
-    if (out_ != nullptr) out_->write(current_release().tick, fix_);
+    fixes.write(current_release().tick, fix_);
   }
 }
 

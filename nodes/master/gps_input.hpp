@@ -1,7 +1,7 @@
 #pragma once
 // GpsInput: the master's side of the GPS frames (machines/can/message_map.hpp,
 // "Pairing GPS frames"): gps_position, gps_time and gps_status of one fix become
-// one dead_reckoning::GpsFix in NF on the master's clock, for GPS aiding in the
+// one msg::GpsFix in NF on the master's clock, for GPS aiding in the
 // dead-reckoning slot. Polled in the CAN receive slot after CanRx, whose handler
 // feeds it, and after the gps_lrf NodeMonitor, whose clock offset converts the
 // fix's sample time.
@@ -27,21 +27,13 @@
 #include "machines/dead_reckoning/gps_aiding.hpp"
 #include "machines/geo/local_frame.hpp"
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 
 namespace ugv::nodes::master {
 
-// The base tick of a master-clock time us, seen at tick now (master clock =
-// tick · tick_us modulo 2^32): by the age, so that both wraps are harmless.
-constexpr uint32_t tick_of_local_us(uint32_t now_tick, uint32_t us, uint32_t tick_us) {
-  const int32_t age_us = static_cast<int32_t>(now_tick * tick_us - us);
-  const int32_t half = static_cast<int32_t>(tick_us / 2);
-  const int32_t ticks = age_us >= 0 ? (age_us + half) / static_cast<int32_t>(tick_us)
-                                    : -((-age_us + half) / static_cast<int32_t>(tick_us));
-  return now_tick - static_cast<uint32_t>(ticks);
-}
+using msg::tick_of_local_us;
 
-constexpr uint16_t quality_bit(dead_reckoning::FixQuality q) {
+constexpr uint16_t quality_bit(msg::FixQuality q) {
   return static_cast<uint16_t>(1u << static_cast<uint8_t>(q));
 }
 
@@ -51,7 +43,7 @@ struct GpsInputConfig {
   bool origin_given = false;
   double origin_lat_deg = 0.0;
   double origin_lon_deg = 0.0;
-  uint16_t origin_qualities = quality_bit(dead_reckoning::FixQuality::RtkFixed);
+  uint16_t origin_qualities = quality_bit(msg::FixQuality::RtkFixed);
   uint32_t tick_us = 1000;  // master base tick
 };
 
@@ -77,7 +69,8 @@ class GpsInput final : public rt::PolledMachine<GpsInput, GpsInputState> {
            const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::NoOrigin), config_(config), clock_(&gps_lrf_clock) {}
 
-  void connect(rt::RateTransition<dead_reckoning::GpsFix>* fixes_out) { out_ = fixes_out; }
+  // Each complete fix, in NF on the master's clock.
+  rt::Out<msg::GpsFix> fixes;
 
   // Projects a given origin and takes the frame's expansion about it (nine map
   // projections: ~500 000 instructions on the Cortex-M3, 20 ms), for the node
@@ -92,7 +85,7 @@ class GpsInput final : public rt::PolledMachine<GpsInput, GpsInputState> {
   const geo::LocalFrame& frame() const { return frame_; }
   const GpsInputCounters& counters() const { return counters_; }
   // The newest fix passed on (valid once counters().fixes > 0).
-  const dead_reckoning::GpsFix& last_fix() const { return last_; }
+  const msg::GpsFix& last_fix() const { return last_; }
 
   void on_release();
 
@@ -102,7 +95,6 @@ class GpsInput final : public rt::PolledMachine<GpsInput, GpsInputState> {
 
   GpsInputConfig config_;
   const can::NodeMonitor* clock_;
-  rt::RateTransition<dead_reckoning::GpsFix>* out_ = nullptr;
   geo::LocalFrame frame_{};
   // The fix being assembled.
   bool have_position_ = false;
@@ -119,8 +111,8 @@ class GpsInput final : public rt::PolledMachine<GpsInput, GpsInputState> {
   bool origin_now_ = false;
   bool origin_taken_ = false;  // the frame's origin is in use (given or the first good fix)
   uint32_t fix_local_us_ = 0;
-  dead_reckoning::GpsFix fix_{};
-  dead_reckoning::GpsFix last_{};
+  msg::GpsFix fix_{};
+  msg::GpsFix last_{};
   GpsInputCounters counters_{};
 };
 

@@ -3,24 +3,26 @@
 // and the tracks' encoder counts to the four PWM duties of the H-bridges.
 //
 //   slot            period phase   machines (in order)
-//   can_rx            1 ms    0    CanRx → compass/gps_lrf NodeMonitor, GpsInput, ScanReceiver
+//   can_rx            1 ms    0    CanRx → compass/gps_lrf NodeMonitor, CompassInput, GpsInput,
+//                                  ScanReceiver, ScanInput
 //   can_tx            1 ms    0    CanTx
-//   dead_reckoning   10 ms    1    encoders, DeadReckoning, GpsAiding, pose fan-out, PoseRecorder
-//   control          20 ms    3    TankController, PwmOut, control fan-out
-//   nav             100 ms    5    Mapper, Waypoints, VirtualTarget, Follower, nav fan-out
+//   dead_reckoning   10 ms    1    EncoderInput, DeadReckoning, GpsAiding, PoseRecorder
+//   control          20 ms    3    TankController, PwmOut
+//   nav             100 ms    5    Mapper, Waypoints, VirtualTarget, Follower, NavReporter
 //   heartbeat       100 ms    7    NodeBeat (master_heartbeat; master_status every 10th)
 //   telemetry      1000 ms    9    Telemetry (pose, motion, target, command, tracks, slots)
 //
-// Every value that crosses from one slot to another goes through an
-// rt::RateTransition declared with both slots (the CAN receive handlers write
-// theirs in the can_rx slot's release): compass samples, GPS fixes and laser
-// scans can_rx → dead_reckoning / nav; poses dead_reckoning → nav, control,
-// telemetry; the guidance command and the scan stamp nav → control; reports
-// nav, control → telemetry.
+// The node is one declaration (master_node.cpp): the node object's machines,
+// the slot table above and a channel table {writer port, reader port}, from
+// which the runtime derives every crossing between slots (runtime/node.hpp):
+// compass samples, GPS fixes and laser scans can_rx → dead_reckoning / nav;
+// the pose dead_reckoning → nav, control, telemetry; the guidance command and
+// the map's stamp nav → control (unit delay); the wheel command and the nav
+// report → telemetry.
 //
 // Clocks. Sensor frames carry their node's clock; the NodeMonitor of each sensor
 // node relates it to ours through the heartbeats, and every sample is put on
-// the master's clock where it arrives. The master's clock is tick · kTickUs.
+// the master's clock where it arrives. The master's clock is tick · msg::kTickUs.
 //
 // Safety (machines/controller): speed zero within one control period when the
 // pose, the map's newest scan or the guidance command is stale, and on the stop
@@ -29,8 +31,8 @@
 // goes stale and the vehicle stops; a silent compass leaves dead reckoning on
 // the encoders (flagged), which can still drive.
 //
-// Static storage only (no heap); start() constructs everything in place, so the
-// node can be restarted (tests, simulation runs) with a fresh state.
+// Static storage only (no heap): the node object is rebuilt in place by start(),
+// so the node can be restarted (tests, simulation runs) with a fresh state.
 #include <cstdint>
 
 #include <Eigen/Core>
@@ -46,13 +48,14 @@
 #include "machines/mapper/mapper.hpp"
 #include "machines/pwm/pwm_out.hpp"
 #include "nodes/master/gps_input.hpp"
+#include "nodes/master/inputs.hpp"
 #include "runtime/ring.hpp"
 #include "runtime/scheduler.hpp"
 #include "runtime/text.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::nodes::master {
 
-inline constexpr uint32_t kTickUs = 1000;
 // At 500 kbit/s at most ~4.5 frames arrive per ms; 16 per release drains that
 // with room, and the ring holds 8 ms of a saturated bus.
 inline constexpr size_t kCanRxRing = 32;
@@ -118,18 +121,6 @@ struct Config {
   bool use_prefed = false;
   PrefedObstacle prefed[kMaxPrefed] = {};
   uint8_t prefed_count = 0;
-};
-
-// What the board supplies besides the CAN port.
-struct Board {
-  void* context = nullptr;
-  // The two free-running quadrature counters, read once per dead-reckoning release.
-  // False when the board has no fresh counts (encoders on another node whose
-  // frames stopped): the pose is then not valid, and the controller stops the
-  // vehicle within one control period.
-  bool (*read_encoders)(void* context, dead_reckoning::EncoderCounts& counts) = nullptr;
-  // The four duties, written once per control release.
-  void (*write_pwm)(void* context, const pwm::PwmDuty& duty) = nullptr;
 };
 
 // Prepares the node to run from logical tick `first_tick`. May be called again:

@@ -2,7 +2,15 @@
 // Telemetry: once a second the master's state as CAN frames for loggers and
 // tools (message map 0x600…): pose, motion, target, command, one frame per
 // obstacle track and one per slot of the schedule. It reads the other slots
-// through their reports (rate transitions), never their machines.
+// through its input ports, never their machines: the pose, the nav slot's
+// report (NavReporter, below) and the wheel command.
+//
+// NavReporter, last in the nav slot: what the nav slot decided, condensed for
+// the 1 Hz telemetry (virtual target, command, waypoint, mode, tracks).
+//
+//   ┌─────────┐ first_report ┌───────────┐
+//   │ Waiting │─────────────▶│ Reporting │
+//   └─────────┘              └───────────┘
 //
 //   ┌─────────┐ first_pose (dead reckoning has published) ┌───────────┐
 //   │ Waiting │─────────────────────────────────────────▶│ Reporting │
@@ -10,9 +18,10 @@
 #include <cstdint>
 
 #include "machines/can/can_tx.hpp"
-#include "machines/dead_reckoning/dead_reckoning.hpp"
+#include "machines/mapper/tracks.hpp"
+#include "msg/messages.hpp"
 #include "runtime/machine.hpp"
-#include "runtime/rate_transition.hpp"
+#include "runtime/port.hpp"
 #include "runtime/scheduler.hpp"
 
 namespace ugv::nodes::master {
@@ -29,7 +38,7 @@ struct TrackSummary {
   uint8_t hits = 0;
 };
 
-// Written by the nav slot's fan-out.
+// Written by NavReporter.
 struct NavReport {
   float vt_x_m = 0.0f;
   float vt_y_m = 0.0f;
@@ -43,14 +52,6 @@ struct NavReport {
   TrackSummary tracks[kReportTracks] = {};
 };
 
-// Written by the control slot's fan-out.
-struct ControlReport {
-  float left_radps = 0.0f;
-  float right_radps = 0.0f;
-  bool enable = false;
-  uint8_t causes = 0;
-};
-
 enum class TelemetryState : uint8_t { Waiting, Reporting };
 
 class Telemetry final : public rt::PolledMachine<Telemetry, TelemetryState> {
@@ -60,17 +61,14 @@ class Telemetry final : public rt::PolledMachine<Telemetry, TelemetryState> {
   static constexpr const char* kStateNames[] = {"Waiting", "Reporting"};
   static const rt::Rule<Telemetry, State> kTable[1];
 
-  struct Ports {
-    rt::RateTransition<dead_reckoning::Pose>* pose = nullptr;
-    rt::RateTransition<NavReport>* nav = nullptr;
-    rt::RateTransition<ControlReport>* control = nullptr;
-    const rt::SchedulerCore* schedule = nullptr;
-    can::CanTx* tx = nullptr;
-    uint32_t tick_us = 1000;
-  };
+  // Sends through `tx`; reports the slots of `schedule` (either may be null).
+  Telemetry(can::CanTx* tx, const rt::SchedulerCore* schedule, const char* instance_name = nullptr)
+      : PolledMachine(instance_name, State::Waiting), tx_(tx), schedule_(schedule) {}
 
-  explicit Telemetry(const char* instance_name = nullptr) : PolledMachine(instance_name, State::Waiting) {}
-  void connect(const Ports& ports) { ports_ = ports; }
+  rt::In<msg::Pose> pose;
+  rt::In<NavReport> nav;
+  rt::In<msg::WheelCommand> wheels;
+  static constexpr auto kInputs = rt::inputs(&Telemetry::pose, &Telemetry::nav, &Telemetry::wheels);
 
   uint32_t reports() const { return reports_; }
   uint32_t frames_refused() const { return refused_; }  // by the transmit queue
@@ -80,9 +78,10 @@ class Telemetry final : public rt::PolledMachine<Telemetry, TelemetryState> {
  private:
   bool have_pose() { return have_pose_; }
   void send(can::CanFrame& f);
-  void report(uint32_t tick, const dead_reckoning::Pose& pose);
+  void report(uint32_t tick, const msg::Pose& pose);
 
-  Ports ports_{};
+  can::CanTx* tx_;
+  const rt::SchedulerCore* schedule_;
   bool have_pose_ = false;
   uint32_t reports_ = 0;
   uint32_t refused_ = 0;
@@ -90,6 +89,35 @@ class Telemetry final : public rt::PolledMachine<Telemetry, TelemetryState> {
 
 inline constexpr rt::Rule<Telemetry, TelemetryState> Telemetry::kTable[1] = {
     {State::Waiting, State::Reporting, "first_pose", &Telemetry::have_pose, nullptr},
+};
+
+enum class NavReporterState : uint8_t { Waiting, Reporting };
+
+class NavReporter final : public rt::PolledMachine<NavReporter, NavReporterState> {
+ public:
+  using State = NavReporterState;
+  static constexpr const char* kName = "master.nav_reporter";
+  static constexpr const char* kStateNames[] = {"Waiting", "Reporting"};
+  static const rt::Rule<NavReporter, State> kTable[1];
+
+  explicit NavReporter(const char* instance_name = nullptr) : PolledMachine(instance_name, State::Waiting) {}
+
+  rt::In<msg::VtStatus> vt;
+  rt::In<msg::WaypointStatus> waypoints;
+  rt::In<msg::GuidanceCommand> command;
+  rt::Uses<mapper::TrackTable> tracks;
+  rt::Out<NavReport> report;
+  static constexpr auto kInputs =
+      rt::inputs(&NavReporter::vt, &NavReporter::waypoints, &NavReporter::command, &NavReporter::tracks);
+
+  void on_release();
+
+ private:
+  bool always() { return true; }
+};
+
+inline constexpr rt::Rule<NavReporter, NavReporterState> NavReporter::kTable[1] = {
+    {State::Waiting, State::Reporting, "first_report", &NavReporter::always, nullptr},
 };
 
 }  // namespace ugv::nodes::master

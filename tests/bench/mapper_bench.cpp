@@ -10,14 +10,10 @@
 
 using namespace ugv;
 using namespace ugv::mapper;
+using namespace ugv::msg;
 using namespace ugv::mapper::test;
 
 namespace {
-
-constexpr rt::SlotDecl kSlots[] = {
-    {"can_rx", 1, 0, 150, {nullptr}},
-    {"nav", 100, 5, 3000, {nullptr}},
-};
 
 // Every one of the 682 returns valid: a round room (3 m) with six cylinders
 // inside it, seen while driving at 0.5 m/s and turning at 30 deg/s.
@@ -89,9 +85,9 @@ BENCHMARK(BM_ThesisGrowingCircles);
 // The whole release: a new scan each time, the track table in steady state.
 void BM_MapperScan(benchmark::State& state) {
   Scene& s = scene();
-  static rt::RateTransition<Scan> scans{kSlots[0], kSlots[1]};
+  static rt::Out<Scan> scans;
   static Mapper m(s.history);
-  m.connect(&scans);
+  m.scans.bind(scans);
   uint32_t tick = 0;
   for (auto _ : state) {
     s.scan.seq++;

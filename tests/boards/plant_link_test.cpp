@@ -11,6 +11,7 @@
 
 using ugv::boards::host::PlantLink;
 namespace can = ugv::can;
+namespace msg = ugv::msg;
 
 namespace {
 
@@ -39,7 +40,7 @@ struct Port {
 TEST(PlantLink, CountsAreFreshForFiftyTicksAfterTheirFrame) {
   Port port;
   PlantLink link(port.port());
-  ugv::dead_reckoning::EncoderCounts c;
+  msg::EncoderCounts c;
   link.set_tick(100);
   EXPECT_FALSE(link.read_encoders(c)) << "no frame yet";
   EXPECT_TRUE(link.take(encoders(0xFFF0, 12, 3)));
@@ -67,7 +68,7 @@ TEST(PlantLink, SequenceGapsAndRepeatsAreCounted) {
   ASSERT_TRUE(link.take(encoders(20, 20, 255)));
   ASSERT_TRUE(link.take(encoders(50, 50, 2)));  // 0 and 1 lost, across the wrap
   ASSERT_TRUE(link.take(encoders(99, 99, 2)));  // a repeat: not used
-  ugv::dead_reckoning::EncoderCounts c;
+  msg::EncoderCounts c;
   ASSERT_TRUE(link.read_encoders(c));
   EXPECT_EQ(c.left, 50);
   EXPECT_EQ(link.counters().encoder_frames, 3u);
@@ -83,9 +84,9 @@ TEST(PlantLink, SequenceGapsAndRepeatsAreCounted) {
 TEST(PlantLink, DutiesGoOutAsPlantPwmAndTheNewestWaitsForThePort) {
   Port port;
   PlantLink link(port.port());
-  ugv::pwm::PwmDuty d;
-  d.duty[ugv::pwm::kRightForward] = 0.25;
-  d.duty[ugv::pwm::kLeftBack] = 1.5;  // clipped
+  msg::PwmDuty d;
+  d.duty[msg::kRightForward] = 0.25;
+  d.duty[msg::kLeftBack] = 1.5;  // clipped
   link.write_pwm(d);
   ASSERT_EQ(port.sent.size(), 1u);
   const can::CanFrame& f = port.sent[0];
@@ -97,9 +98,9 @@ TEST(PlantLink, DutiesGoOutAsPlantPwmAndTheNewestWaitsForThePort) {
   EXPECT_EQ(can::unpack_raw(f, can::plant_pwm::seq), 0u);
 
   port.accept = false;
-  d.duty[ugv::pwm::kRightForward] = 0.5;
+  d.duty[msg::kRightForward] = 0.5;
   link.write_pwm(d);
-  d.duty[ugv::pwm::kRightForward] = 0.75;
+  d.duty[msg::kRightForward] = 0.75;
   link.write_pwm(d);
   EXPECT_EQ(port.sent.size(), 1u);
   port.accept = true;

@@ -4,35 +4,35 @@
 #include <limits>
 
 #include "tests/portable/ugv_test.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv;
-using controller::SensorStamps;
+using msg::SensorStamps;
 using controller::TankController;
 using controller::TankControllerState;
-using guidance::GuidanceCommand;
-using guidance::Pose;
+using msg::GuidanceCommand;
+using msg::Pose;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
-constexpr rt::SlotDecl kCtl{"control", 20, 0, 100, {nullptr}};
+constexpr double kDeg = msg::kPi / 180.0;
 
 // The controller with its three inputs; stamps are set by the test. Defaults:
 // r = 0.04 m, b = 0.45 m, ω_max = 12.5 rad/s, k_θ = 2 /s (≤ 1.5 rad/s), k_v = 0.5.
 struct Rig {
-  rt::RateTransition<GuidanceCommand> cmd{kCtl, kCtl};
-  rt::RateTransition<Pose> pose{kCtl, kCtl};
-  rt::RateTransition<SensorStamps> sensors{kCtl, kCtl};
+  rt::Out<GuidanceCommand> cmd;
+  rt::Out<Pose> pose;
+  rt::Out<msg::SensorStamps> sensors;
   TankController c;
   uint32_t tick = 0;
   GuidanceCommand command{};
   Pose vehicle{};
-  SensorStamps scan{};
+  msg::SensorStamps scan{};
   bool refresh_cmd = true, refresh_pose = true, refresh_scan = true;
 
   Rig() {
-    c.connect(&cmd, &pose, &sensors);
+    c.command.bind(cmd);
+    c.pose.bind(pose);
+    c.sensors.bind(sensors);
     command.valid = true;
     vehicle.valid = true;
     scan.scan_seen = true;
@@ -58,15 +58,15 @@ struct Rig {
 
 UGV_TEST(ControllerWrap, WrapsIntoMinusPiExclusivePiInclusive) {
   using guidance::wrap_pi;
-  UGV_EXPECT_NEAR(wrap_pi(kPi), kPi, 1e-15);
-  UGV_EXPECT_NEAR(wrap_pi(-kPi), kPi, 1e-15);
-  UGV_EXPECT_NEAR(wrap_pi(3.0 * kPi), kPi, 1e-12);
-  UGV_EXPECT_NEAR(wrap_pi(-1.5 * kPi), 0.5 * kPi, 1e-12);
-  UGV_EXPECT_NEAR(wrap_pi(2.0 * kPi + 0.1), 0.1, 1e-12);
-  UGV_EXPECT_NEAR(wrap_pi(-358.0 * kDeg), 2.0 * kDeg, 1e-12);
+  UGV_EXPECT_NEAR(msg::wrap_pi(msg::kPi), msg::kPi, 1e-15);
+  UGV_EXPECT_NEAR(msg::wrap_pi(-msg::kPi), msg::kPi, 1e-15);
+  UGV_EXPECT_NEAR(msg::wrap_pi(3.0 * msg::kPi), msg::kPi, 1e-12);
+  UGV_EXPECT_NEAR(msg::wrap_pi(-1.5 * msg::kPi), 0.5 * msg::kPi, 1e-12);
+  UGV_EXPECT_NEAR(msg::wrap_pi(2.0 * msg::kPi + 0.1), 0.1, 1e-12);
+  UGV_EXPECT_NEAR(msg::wrap_pi(-358.0 * kDeg), 2.0 * kDeg, 1e-12);
   for (int i = -4000; i <= 4000; ++i) {
-    const double a = wrap_pi(i * 0.01);
-    UGV_EXPECT_TRUE(a > -kPi && a <= kPi);
+    const double a = msg::wrap_pi(i * 0.01);
+    UGV_EXPECT_TRUE(a > -msg::kPi && a <= msg::kPi);
     UGV_EXPECT_NEAR(std::cos(a), std::cos(i * 0.01), 1e-12);
     UGV_EXPECT_NEAR(std::sin(a), std::sin(i * 0.01), 1e-12);
   }
@@ -103,7 +103,7 @@ UGV_TEST(ControllerTank, FromPlus179ToMinus179TurnsTheShortWay) {
   UGV_EXPECT_TRUE(r > l);
   UGV_EXPECT_NEAR(0.04 * (r - l) / 0.45, 2.0 * 2.0 * kDeg, 1e-9);
   // Exactly opposite (e = π, the wrap's closed end): full turn rate, clockwise.
-  c.compute(kPi, 0.0, 0.0, 0.0, l, r);
+  c.compute(msg::kPi, 0.0, 0.0, 0.0, l, r);
   UGV_EXPECT_NEAR(0.04 * (l - r) / 0.45, 1.5, 1e-9);
 }
 
@@ -143,7 +143,7 @@ UGV_TEST(ControllerTank, SpeedLoopCorrectsTowardsTheCommand) {
   UGV_EXPECT_NEAR(r, 0.35 / 0.04, 1e-9);
   c.compute(0.0, 0.3, 0.0, 0.3, l, r);  // on the set point: the feed-forward alone
   UGV_EXPECT_NEAR(l, 0.3 / 0.04, 1e-9);
-  c.compute(kPi / 2.0, 0.3, 0.0, 0.0, l, r);  // 90° off: turn on the spot first
+  c.compute(msg::kPi / 2.0, 0.3, 0.0, 0.0, l, r);  // 90° off: turn on the spot first
   UGV_EXPECT_NEAR(l + r, 0.0, 1e-9);
 }
 

@@ -7,13 +7,14 @@
 #include "machines/dead_reckoning/dead_reckoning.hpp"
 #include "runtime/rate_transition.hpp"
 #include "tests/portable/ugv_test.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv;
 using namespace ugv::dead_reckoning;
 
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = msg::kPi / 180.0;
 
 // 1000 counts per metre, b_eff = 0.5 m, released every 10 base ticks of 1 ms.
 DeadReckoningParams params() { return DeadReckoningParams{}; }
@@ -28,12 +29,12 @@ struct Rig {
     release();
   }
   void release() {
-    dr.set_encoders(EncoderCounts{left, right});
+    dr.set_encoders(msg::EncoderCounts{left, right});
     dr.release(rt::Release{tick, 10, rt::kNoSlot});
     tick += 10;
   }
   // A compass sample taken `age` ticks before the next release.
-  void compass(double heading_rad, uint32_t age = 0) { dr.set_compass(CompassSample{heading_rad, tick - age}); }
+  void compass(double heading_rad, uint32_t age = 0) { dr.set_compass(msg::CompassSample{heading_rad, tick - age}); }
   DeadReckoning dr;
   uint16_t left, right;
   uint32_t tick = 5000;
@@ -53,12 +54,12 @@ void straight_second(Rig& r, double heading_rad) {
 }  // namespace
 
 UGV_TEST(DeadReckoning, WrapPi) {
-  UGV_EXPECT_NEAR(wrap_pi(kPi), kPi, 0.0);
-  UGV_EXPECT_NEAR(wrap_pi(-kPi), kPi, 0.0);
-  UGV_EXPECT_NEAR(wrap_pi(3 * kPi), kPi, 1e-15);
-  UGV_EXPECT_NEAR(wrap_pi(-1.5 * kPi), 0.5 * kPi, 1e-15);
-  UGV_EXPECT_NEAR(wrap_pi(7.0), 7.0 - 2 * kPi, 1e-15);
-  UGV_EXPECT_NEAR(wrap_pi(-0.25), -0.25, 0.0);
+  UGV_EXPECT_NEAR(msg::wrap_pi(msg::kPi), msg::kPi, 0.0);
+  UGV_EXPECT_NEAR(msg::wrap_pi(-msg::kPi), msg::kPi, 0.0);
+  UGV_EXPECT_NEAR(msg::wrap_pi(3 * msg::kPi), msg::kPi, 1e-15);
+  UGV_EXPECT_NEAR(msg::wrap_pi(-1.5 * msg::kPi), 0.5 * msg::kPi, 1e-15);
+  UGV_EXPECT_NEAR(msg::wrap_pi(7.0), 7.0 - 2 * msg::kPi, 1e-15);
+  UGV_EXPECT_NEAR(msg::wrap_pi(-0.25), -0.25, 0.0);
 }
 
 UGV_TEST(DeadReckoning, StraightNorth) {
@@ -68,16 +69,16 @@ UGV_TEST(DeadReckoning, StraightNorth) {
   UGV_EXPECT_NEAR(r.dr.pose().y_m, 0.0, 1e-12);
   UGV_EXPECT_NEAR(r.dr.pose().speed_mps, 1.0, 1e-12);
   UGV_EXPECT_NEAR(r.dr.pose().heading_rad, 0.0, 0.0);
-  UGV_EXPECT_EQ(r.dr.pose().tick, r.tick - 10);
+  UGV_EXPECT_EQ(r.dr.pose().stamp_tick, r.tick - 10);
   UGV_EXPECT_TRUE(r.dr.state() == DeadReckoningState::CompassFresh);
-  UGV_EXPECT_EQ(r.dr.pose().flags & (kHeadingAbsolute | kCompassFresh | kEncodersValid),
-                kHeadingAbsolute | kCompassFresh | kEncodersValid);
+  UGV_EXPECT_EQ(r.dr.pose().flags & (msg::kHeadingAbsolute | msg::kCompassFresh | msg::kEncodersValid),
+                msg::kHeadingAbsolute | msg::kCompassFresh | msg::kEncodersValid);
   UGV_EXPECT_NEAR(r.dr.odometer_m(), 1.0, 1e-12);
 }
 
 UGV_TEST(DeadReckoning, StraightEast) {
   Rig r;
-  straight_second(r, 0.5 * kPi);
+  straight_second(r, 0.5 * msg::kPi);
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 0.0, 1e-12);
   UGV_EXPECT_NEAR(r.dr.pose().y_m, 1.0, 1e-12);
 }
@@ -99,7 +100,7 @@ UGV_TEST(DeadReckoning, BackwardsSouthWestWithoutCompassFromASetPose) {
   UGV_EXPECT_NEAR(r.dr.pose().y_m, -3.0 - 0.70710678, 1e-8);
   UGV_EXPECT_NEAR(r.dr.pose().speed_mps, -1.0, 1e-12);
   UGV_EXPECT_NEAR(r.dr.pose().heading_rad, 45.0 * kDeg, 1e-15);
-  UGV_EXPECT_EQ(r.dr.pose().flags & kHeadingAbsolute, 0);
+  UGV_EXPECT_EQ(r.dr.pose().flags & msg::kHeadingAbsolute, 0);
 }
 
 // Left forward, right back: the vehicle turns right, clockwise seen from above,
@@ -124,12 +125,12 @@ UGV_TEST(DeadReckoning, TurnInPlaceLeftForwardIsClockwise) {
 // to heading east at (R, R), the circle's centre being (0, R).
 UGV_TEST(DeadReckoning, QuarterCircleToTheRight) {
   DeadReckoningParams p = params();
-  p.track_width_m = 1.6 / kPi;
+  p.track_width_m = 1.6 / msg::kPi;
   Rig r(p);
   r.release();
   for (int i = 0; i < 200; ++i) r.drive(12, 8);
   const double radius = 2.5 * p.track_width_m;
-  UGV_EXPECT_NEAR(r.dr.pose().heading_rad, 0.5 * kPi, 1e-12);
+  UGV_EXPECT_NEAR(r.dr.pose().heading_rad, 0.5 * msg::kPi, 1e-12);
   UGV_EXPECT_NEAR(r.dr.pose().x_m, radius, 1e-12);
   UGV_EXPECT_NEAR(r.dr.pose().y_m, radius, 1e-12);
   UGV_EXPECT_NEAR(r.dr.pose().speed_mps, 1.0, 1e-12);
@@ -137,8 +138,8 @@ UGV_TEST(DeadReckoning, QuarterCircleToTheRight) {
   for (int i = 0; i < 600; ++i) r.drive(12, 8);
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 0.0, 1e-10);
   UGV_EXPECT_NEAR(r.dr.pose().y_m, 0.0, 1e-10);
-  UGV_EXPECT_NEAR(wrap_pi(r.dr.pose().heading_rad - 0.0), 0.0, 1e-10);
-  UGV_EXPECT_TRUE(r.dr.pose().heading_rad > -kPi && r.dr.pose().heading_rad <= kPi);
+  UGV_EXPECT_NEAR(msg::wrap_pi(r.dr.pose().heading_rad - 0.0), 0.0, 1e-10);
+  UGV_EXPECT_TRUE(r.dr.pose().heading_rad > -msg::kPi && r.dr.pose().heading_rad <= msg::kPi);
 }
 
 UGV_TEST(DeadReckoning, CounterWrapForwardThrough65535) {
@@ -201,16 +202,16 @@ UGV_TEST(DeadReckoning, FreshCompassOverridesTheEncoders) {
   UGV_EXPECT_TRUE(r.dr.state() == DeadReckoningState::CompassStale);
   r.drive(25, -25);
   UGV_EXPECT_NEAR(r.dr.pose().heading_rad, 1.1, 1e-12);
-  UGV_EXPECT_EQ(r.dr.pose().flags & kCompassFresh, 0);
-  UGV_EXPECT_EQ(r.dr.pose().flags & kHeadingAbsolute, kHeadingAbsolute);
+  UGV_EXPECT_EQ(r.dr.pose().flags & msg::kCompassFresh, 0);
+  UGV_EXPECT_EQ(r.dr.pose().flags & msg::kHeadingAbsolute, msg::kHeadingAbsolute);
   // The compass reading wraps like the heading: −π is reported as +π.
-  r.compass(-kPi);
+  r.compass(-msg::kPi);
   r.drive(0, 0);
-  UGV_EXPECT_NEAR(r.dr.pose().heading_rad, kPi, 0.0);
+  UGV_EXPECT_NEAR(r.dr.pose().heading_rad, msg::kPi, 0.0);
   r.compass(3.1);
   r.drive(0, 0);
   r.drive(25, -25);  // +0.1 rad: 3.2 − 2π
-  UGV_EXPECT_NEAR(r.dr.pose().heading_rad, 3.2 - 2 * kPi, 1e-12);
+  UGV_EXPECT_NEAR(r.dr.pose().heading_rad, 3.2 - 2 * msg::kPi, 1e-12);
 }
 
 // A compass sample taken 50 ticks (5 releases) ago, while turning at 0.1 rad per
@@ -232,7 +233,7 @@ UGV_TEST(DeadReckoning, LateCompassSampleIsAlignedToItsTime) {
   r.compass(0.0, 160);
   r.drive(25, -25);
   UGV_EXPECT_NEAR(r.dr.pose().heading_rad, -0.35, 1e-12);
-  r.dr.set_compass(CompassSample{0.0, r.tick + 20});
+  r.dr.set_compass(msg::CompassSample{0.0, r.tick + 20});
   r.drive(0, 0);
   r.compass(NAN);
   r.drive(0, 0);
@@ -252,10 +253,10 @@ UGV_TEST(DeadReckoning, CompassFreshStaleLostFound) {
   while (r.tick < sampled + 150) r.release();
   r.release();  // at sampled + 150
   UGV_EXPECT_TRUE(r.dr.state() == DeadReckoningState::CompassFresh);
-  UGV_EXPECT_EQ(r.dr.pose().flags & kCompassFresh, kCompassFresh);
+  UGV_EXPECT_EQ(r.dr.pose().flags & msg::kCompassFresh, msg::kCompassFresh);
   r.release();  // at sampled + 160
   UGV_EXPECT_TRUE(r.dr.state() == DeadReckoningState::CompassStale);  // compass_stale
-  UGV_EXPECT_EQ(r.dr.pose().flags & kCompassFresh, 0);
+  UGV_EXPECT_EQ(r.dr.pose().flags & msg::kCompassFresh, 0);
   r.compass(0.3);
   r.release();
   UGV_EXPECT_TRUE(r.dr.state() == DeadReckoningState::CompassFresh);  // compass_back
@@ -278,7 +279,7 @@ UGV_TEST(DeadReckoning, NoCompassAtAllMeansEncodersOnly) {
   UGV_EXPECT_TRUE(r.dr.state() == DeadReckoningState::WaitingForCompass);
   r.drive(10, 10);  // start + 2000
   UGV_EXPECT_TRUE(r.dr.state() == DeadReckoningState::EncodersOnly);  // no_compass
-  UGV_EXPECT_EQ(r.dr.pose().flags & kHeadingAbsolute, 0);
+  UGV_EXPECT_EQ(r.dr.pose().flags & msg::kHeadingAbsolute, 0);
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 2.0, 1e-12);  // 200 releases of 1 cm after the reference one
 }
 
@@ -316,23 +317,23 @@ UGV_TEST(DeadReckoning, SpeedOverTheWindow) {
 // Wired through ports as in a node: encoders written in the same slot before
 // the machine, compass by the 1 kHz CAN slot, the pose read by a 10 Hz slot.
 UGV_TEST(DeadReckoning, Ports) {
-  static const rt::SlotDecl can{"can_rx", 1, 0, 100, {nullptr}};
-  static const rt::SlotDecl dr_slot{"dead_reckoning", 10, 0, 100, {nullptr}};
-  static const rt::SlotDecl nav{"nav", 100, 0, 100, {nullptr}};
-  rt::RateTransition<EncoderCounts> encoders{dr_slot, dr_slot};
-  rt::RateTransition<CompassSample> compass{can, dr_slot};
-  rt::RateTransition<Pose> pose{dr_slot, nav};
+  rt::Out<msg::EncoderCounts> encoders;
+  rt::Out<msg::CompassSample> compass;
   DeadReckoning dr;
-  dr.connect(DeadReckoning::Ports{&encoders, &compass, &pose});
+  dr.encoders.bind(encoders);
+  dr.compass.bind(compass);
+  rt::In<msg::Pose> pose;  // what a 10 Hz reader sees (a slower reader: held)
+  pose.bind(dr.pose_out);
   uint16_t counts = 0;
   for (uint32_t t = 0; t <= 1000; t += 10) {
-    compass.write(t, CompassSample{0.5 * kPi, t});
-    encoders.write(t, EncoderCounts{counts, counts});
+    compass.write(t, msg::CompassSample{0.5 * msg::kPi, t});
+    encoders.write(t, msg::EncoderCounts{counts, counts});
     dr.release(rt::Release{t, 10, 1});
     counts = static_cast<uint16_t>(counts + 10);
   }
-  const rt::Sample<Pose>& out = pose.read(1000);
-  UGV_EXPECT_EQ(out.value.tick, 1000u);
+  const rt::Sample<msg::Pose>& out = pose.read(1000);
+  UGV_EXPECT_EQ(out.value.stamp_tick, 1000u);
+  UGV_EXPECT_TRUE(out.value.valid);  // fresh counts in that release
   UGV_EXPECT_NEAR(out.value.y_m, 1.0, 1e-12);
   UGV_EXPECT_NEAR(out.value.x_m, 0.0, 1e-12);
   UGV_EXPECT_TRUE(dr.state() == DeadReckoningState::CompassFresh);

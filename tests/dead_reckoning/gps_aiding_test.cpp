@@ -26,14 +26,14 @@ struct Rig {
   void release(int dl = 0, int dr_counts = 0) {
     left = static_cast<uint16_t>(left + dl);
     right = static_cast<uint16_t>(right + dr_counts);
-    dr.set_encoders(EncoderCounts{left, right});
+    dr.set_encoders(msg::EncoderCounts{left, right});
     dr.release(rt::Release{tick, 10, rt::kNoSlot});
     aiding.release(rt::Release{tick, 10, rt::kNoSlot});
     tick += 10;
   }
   // A fix measured `age` ticks before the next release.
-  void fix(double x, double y, FixQuality q = FixQuality::RtkFixed, uint32_t age = 0) {
-    aiding.set_fix(GpsFix{x, y, q, tick - age});
+  void fix(double x, double y, msg::FixQuality q = msg::FixQuality::RtkFixed, uint32_t age = 0) {
+    aiding.set_fix(msg::GpsFix{x, y, q, tick - age});
   }
   DeadReckoning dr;
   GpsAiding aiding;
@@ -49,7 +49,7 @@ UGV_TEST(GpsAiding, DeadReckoningAloneWithoutGps) {
   for (int i = 0; i < 100; ++i) r.release(10, 10);
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 1.0, 1e-12);
   UGV_EXPECT_TRUE(r.aiding.state() == GpsAidingState::NoFix);
-  UGV_EXPECT_EQ(r.dr.pose().flags & kGpsAided, 0);
+  UGV_EXPECT_EQ(r.dr.pose().flags & msg::kGpsAided, 0);
   UGV_EXPECT_EQ(r.aiding.accepted(), 0u);
 }
 
@@ -62,7 +62,7 @@ UGV_TEST(GpsAiding, FirstFixSetsThePosition) {
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 2.0, 1e-12);
   UGV_EXPECT_NEAR(r.dr.pose().y_m, 1.0, 1e-12);
   r.release();
-  UGV_EXPECT_EQ(r.dr.pose().flags & kGpsAided, kGpsAided);
+  UGV_EXPECT_EQ(r.dr.pose().flags & msg::kGpsAided, msg::kGpsAided);
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 2.0, 1e-12);
 }
 
@@ -88,8 +88,8 @@ UGV_TEST(GpsAiding, RtkFixedPullsTowardsTheFix) {
 }
 
 UGV_TEST(GpsAiding, WeightByFixQuality) {
-  const FixQuality qualities[] = {FixQuality::RtkFloat, FixQuality::Dgps, FixQuality::Single,
-                                  FixQuality::Invalid, FixQuality::Estimated};
+  const msg::FixQuality qualities[] = {msg::FixQuality::RtkFloat, msg::FixQuality::Dgps, msg::FixQuality::Single,
+                                  msg::FixQuality::Invalid, msg::FixQuality::Estimated};
   const double expected[] = {0.05, 0.01, 0.0, 0.0, 0.0};
   for (int i = 0; i < 5; ++i) {
     Rig r(no_snap());
@@ -102,10 +102,10 @@ UGV_TEST(GpsAiding, WeightByFixQuality) {
   }
   // Gains are ordered as a navigator expects: fixed > float > DGPS > single.
   Rig r;
-  UGV_EXPECT_TRUE(r.aiding.gain(FixQuality::RtkFixed) > r.aiding.gain(FixQuality::RtkFloat));
-  UGV_EXPECT_TRUE(r.aiding.gain(FixQuality::RtkFloat) > r.aiding.gain(FixQuality::Dgps));
-  UGV_EXPECT_TRUE(r.aiding.gain(FixQuality::Dgps) > r.aiding.gain(FixQuality::Single));
-  UGV_EXPECT_TRUE(r.aiding.margin_m(FixQuality::Single) > r.aiding.margin_m(FixQuality::RtkFixed));
+  UGV_EXPECT_TRUE(r.aiding.gain(msg::FixQuality::RtkFixed) > r.aiding.gain(msg::FixQuality::RtkFloat));
+  UGV_EXPECT_TRUE(r.aiding.gain(msg::FixQuality::RtkFloat) > r.aiding.gain(msg::FixQuality::Dgps));
+  UGV_EXPECT_TRUE(r.aiding.gain(msg::FixQuality::Dgps) > r.aiding.gain(msg::FixQuality::Single));
+  UGV_EXPECT_TRUE(r.aiding.margin_m(msg::FixQuality::Single) > r.aiding.margin_m(msg::FixQuality::RtkFixed));
 }
 
 // Top speed 2 m/s, RTK fixed margin 0.1 m per fix: 50 ticks after an accepted
@@ -139,15 +139,15 @@ UGV_TEST(GpsAiding, JumpsFartherThanTheVehicleCouldDriveAreRejected) {
 UGV_TEST(GpsAiding, StaleFutureAndRepeatedFixesAreNotUsed) {
   Rig r;
   for (int i = 0; i < 40; ++i) r.release();
-  r.fix(1.0, 1.0, FixQuality::RtkFixed, 260);  // older than 250 ticks
+  r.fix(1.0, 1.0, msg::FixQuality::RtkFixed, 260);  // older than 250 ticks
   r.release();
-  r.aiding.set_fix(GpsFix{1.0, 1.0, FixQuality::RtkFixed, r.tick + 10});  // from the future
+  r.aiding.set_fix(msg::GpsFix{1.0, 1.0, msg::FixQuality::RtkFixed, r.tick + 10});  // from the future
   r.release();
   UGV_EXPECT_EQ(r.aiding.stale(), 2u);
   UGV_EXPECT_TRUE(r.aiding.state() == GpsAidingState::NoFix);
   r.fix(1.0, 1.0);
   r.release();
-  const GpsFix same{1.0, 1.0, FixQuality::RtkFixed, r.tick - 10};  // the accepted fix again
+  const msg::GpsFix same{1.0, 1.0, msg::FixQuality::RtkFixed, r.tick - 10};  // the accepted fix again
   r.aiding.set_fix(same);
   r.release();
   UGV_EXPECT_EQ(r.aiding.stale(), 3u);
@@ -157,7 +157,7 @@ UGV_TEST(GpsAiding, StaleFutureAndRepeatedFixesAreNotUsed) {
   p.max_age_ticks = 1000;
   Rig s(p);
   for (int i = 0; i < 60; ++i) s.release();
-  s.fix(1.0, 1.0, FixQuality::RtkFixed, 400);
+  s.fix(1.0, 1.0, msg::FixQuality::RtkFixed, 400);
   s.release();
   UGV_EXPECT_EQ(s.aiding.stale(), 1u);
   s.fix(NAN, 1.0);
@@ -174,13 +174,13 @@ UGV_TEST(GpsAiding, LateFixIsComparedWithThePositionWhenItWasMeasured) {
   Rig r(no_snap());
   r.release();
   for (int i = 0; i < 49; ++i) r.release(10, 10);
-  r.fix(0.4, 0.0, FixQuality::RtkFixed, 100);
+  r.fix(0.4, 0.0, msg::FixQuality::RtkFixed, 100);
   r.release(10, 10);
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 0.5, 1e-12);
   UGV_EXPECT_NEAR(r.aiding.last_correction_x_m(), 0.0, 1e-12);
   UGV_EXPECT_EQ(r.aiding.accepted(), 1u);
   for (int i = 0; i < 19; ++i) r.release(10, 10);
-  r.fix(0.6, 0.5, FixQuality::RtkFixed, 100);  // DR at 0.7 m now, 0.6 m then
+  r.fix(0.6, 0.5, msg::FixQuality::RtkFixed, 100);  // DR at 0.7 m now, 0.6 m then
   r.release(10, 10);
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 0.7, 1e-12);
   UGV_EXPECT_NEAR(r.dr.pose().y_m, 0.1, 1e-12);
@@ -197,7 +197,7 @@ UGV_TEST(GpsAiding, HoldoverWhenFixesStopAndBackOnTheNextOne) {
   r.release();  // 2010 ticks after the last accepted fix
   UGV_EXPECT_TRUE(r.aiding.state() == GpsAidingState::Holdover);  // gps_lost
   r.release();
-  UGV_EXPECT_EQ(r.dr.pose().flags & kGpsAided, 0);
+  UGV_EXPECT_EQ(r.dr.pose().flags & msg::kGpsAided, 0);
   for (int i = 0; i < 100; ++i) r.release(10, 10);  // dead reckoning goes on
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 1.0, 1e-12);
   r.fix(1.0, 0.0);
@@ -206,13 +206,11 @@ UGV_TEST(GpsAiding, HoldoverWhenFixesStopAndBackOnTheNextOne) {
 }
 
 UGV_TEST(GpsAiding, FixesThroughAPort) {
-  static const rt::SlotDecl can{"can_rx", 1, 0, 100, {nullptr}};
-  static const rt::SlotDecl dr_slot{"dead_reckoning", 10, 0, 100, {nullptr}};
-  rt::RateTransition<GpsFix> fixes{can, dr_slot};
+  rt::Out<msg::GpsFix> fixes;
   Rig r(no_snap());
-  r.aiding.connect(&fixes);
+  r.aiding.fixes.bind(fixes);
   r.release();
-  fixes.write(r.tick - 3, GpsFix{1.0, 0.0, FixQuality::RtkFixed, r.tick - 5});
+  fixes.write(r.tick - 3, msg::GpsFix{1.0, 0.0, msg::FixQuality::RtkFixed, r.tick - 5});
   r.release();
   UGV_EXPECT_NEAR(r.dr.pose().x_m, 0.2, 1e-12);
   r.release();  // the same fix, held: not used twice

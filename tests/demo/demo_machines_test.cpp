@@ -10,7 +10,6 @@ namespace {
 void feed(demo::LineParser& p, const char* s) {
   while (*s != '\0') p.feed(static_cast<uint8_t>(*s++));
 }
-constexpr rt::SlotDecl kOne[] = {{"one", 1, 0, 10, {nullptr}}};
 }  // namespace
 
 UGV_TEST(DemoLineParser, AcceptsRejectsOverflowsRestarts) {
@@ -30,9 +29,10 @@ UGV_TEST(DemoLineParser, AcceptsRejectsOverflowsRestarts) {
 }
 
 UGV_TEST(DemoSampler, RampsSaturatesRecovers) {
-  rt::RateTransition<int32_t> setpoint{kOne[0], kOne[0], 100};
+  rt::Out<int32_t> setpoint;
+  setpoint.write(0, 100);
   demo::Sampler s;
-  s.connect(&setpoint, nullptr, nullptr);
+  s.setpoint.bind(setpoint);  // the heartbeat left unbound: off
   for (uint32_t t = 0; t < 4; ++t) s.step(t);
   UGV_EXPECT_TRUE(s.state() == demo::SamplerState::Warmup);
   s.step(4);
@@ -47,9 +47,9 @@ UGV_TEST(DemoSampler, RampsSaturatesRecovers) {
 }
 
 UGV_TEST(DemoAverager, WaitsThenTracksTheMean) {
-  rt::RateTransition<int32_t> samples{kOne[0], kOne[0]};
+  rt::Out<int32_t> samples;
   demo::Averager a;
-  a.connect(&samples);
+  a.samples.bind(samples);
   a.step(0);
   UGV_EXPECT_TRUE(a.state() == demo::AveragerState::Waiting);
   for (uint32_t t = 1; t < 6; ++t) {
@@ -66,13 +66,11 @@ UGV_TEST(DemoAverager, WaitsThenTracksTheMean) {
 }
 
 UGV_TEST(DemoHeartbeat, TogglesAndPublishes) {
-  rt::RateTransition<bool> led{kOne[0], kOne[0], false};
   demo::Heartbeat h;
-  h.connect(&led);
   h.step(0);
   UGV_EXPECT_TRUE(h.led_on());
-  UGV_EXPECT_TRUE(led.read(0).value);
+  UGV_EXPECT_TRUE(h.led.read(0).value);
   h.step(1);
-  UGV_EXPECT_FALSE(led.read(1).value);
+  UGV_EXPECT_FALSE(h.led.read(1).value);
   UGV_EXPECT_EQ(h.beats(), 1u);
 }

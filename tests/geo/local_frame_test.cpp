@@ -9,8 +9,10 @@
 #include <cstdio>
 
 #include "machines/geo/local_frame.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv::geo;
+namespace msg = ugv::msg;
 
 namespace {
 
@@ -66,7 +68,7 @@ TEST(LocalFrame, DueNorthIsXOnlyButNotGridNorth) {
   EXPECT_NEAR(p.x(), 0.0, 1e-3);
   EXPECT_NEAR(p.y(), 100.0, 1e-3);
   // DESIGN.md §4's figure: 10 m of true north moves ~0.19 m across the grid at γ ≈ 1.1°.
-  EXPECT_NEAR(10.0 * std::sin(1.1 * kPi / 180), 0.19, 0.005);
+  EXPECT_NEAR(10.0 * std::sin(1.1 * msg::kPi / 180), 0.19, 0.005);
 }
 
 TEST(LocalFrame, PolarCoordinatesOfGeodesicsEverywhere) {
@@ -80,7 +82,7 @@ TEST(LocalFrame, PolarCoordinatesOfGeodesicsEverywhere) {
         direct(o.lat_deg, o.lon_deg, azi, s, lat, lon);
         Eigen::Vector2d p;
         ASSERT_EQ(f.to_nf(lat, lon, p), GeoStatus::Ok) << o.name;
-        const double a = azi * kPi / 180;
+        const double a = azi * msg::kPi / 180;
         const double e = std::hypot(p.x() - s * std::cos(a), p.y() - s * std::sin(a));
         EXPECT_LE(e, bound_m(f, s)) << o.name << " azimuth " << azi << " distance " << s;
         if (s == 100.0) worst_100 = std::fmax(worst_100, e);
@@ -110,7 +112,7 @@ TEST(LocalFrame, InverseMatchesTheGeodesic) {
     double s, azi1, azi2;
     GeographicLib::Geodesic::WGS84().Inverse(o.lat_deg, o.lon_deg, lat, lon, s, azi1, azi2);
     EXPECT_NEAR(s, p.norm(), 1e-3) << o.name;
-    EXPECT_NEAR(azi1 * kPi / 180, std::atan2(p.y(), p.x()), 1e-3 / p.norm()) << o.name;
+    EXPECT_NEAR(azi1 * msg::kPi / 180, std::atan2(p.y(), p.x()), 1e-3 / p.norm()) << o.name;
   }
 }
 

@@ -17,28 +17,20 @@
 #include "machines/guidance/waypoints.hpp"
 #include "machines/pwm/pwm_out.hpp"
 #include "tests/guidance/gaussian_field.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv;
 using guidance::FollowerState;
-using guidance::Pose;
+using msg::Pose;
 using guidance::test::GaussianField;
 using guidance::test::kFr;
 using guidance::test::kSigma;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-constexpr rt::SlotDecl kCan{"can_rx", 1, 0, 150, {nullptr}};
-constexpr rt::SlotDecl kDr{"dead_reckoning", 10, 0, 100, {nullptr}};
-constexpr rt::SlotDecl kCtl{"control", 20, 0, 100, {nullptr}};
-constexpr rt::SlotDecl kNav{"nav", 100, 0, 3000, {nullptr}};
-
 struct Loop {
-  rt::RateTransition<Pose> pose_nav{kDr, kNav};
-  rt::RateTransition<Pose> pose_ctl{kDr, kCtl};
-  rt::RateTransition<guidance::GuidanceCommand> command{kNav, kCtl};  // unit delay
-  rt::RateTransition<controller::SensorStamps> sensors{kCan, kCtl};
+  rt::Out<msg::Pose> pose;  // dead reckoning (10 ms) to nav and control
+  rt::Out<msg::SensorStamps> sensors;
   GaussianField field{kFr};
   guidance::Waypoints wp;
   guidance::VirtualTarget vt;
@@ -70,22 +62,28 @@ struct Loop {
 
   Loop(const Eigen::Vector2d* points, uint8_t n, Eigen::Vector2d start = {0, 0}, double heading = 0.0)
       : p(start), theta(heading) {
-    wp.connect(&pose_nav);
-    vt.connect(&wp.status(), &pose_nav);
-    follower.connect(&pose_nav, &wp.status(), &vt.status(), &field, &command);
-    ctl.connect(&command, &pose_ctl, &sensors);
-    pwm_out.connect(&ctl.wheels(), nullptr);
+    wp.pose.bind(pose);
+    vt.waypoints.bind(wp.status_out);
+    vt.pose.bind(pose);
+    follower.pose.bind(pose);
+    follower.waypoints.bind(wp.status_out);
+    follower.vt.bind(vt.status_out);
+    follower.field.bind(field);
+    ctl.command.bind(follower.command_out, 100);  // nav (100 ms) to control (20 ms): unit delay
+    ctl.pose.bind(pose);
+    ctl.sensors.bind(sensors);
+    pwm_out.wheels.bind(ctl.wheels_out);
     EXPECT_TRUE(wp.load(points, n));
   }
 
   void one_tick() {
     // The tank moves through the millisecond before this tick.
     const controller::TankControllerParams& cp = ctl.params();
-    const pwm::PwmDuty& d = pwm_out.duty();
-    const double w_left = pwm::table_omega_from_duty(d.duty[pwm::kLeftForward], cp.omega_max_radps) -
-                          pwm::table_omega_from_duty(d.duty[pwm::kLeftBack], cp.omega_max_radps);
-    const double w_right = pwm::table_omega_from_duty(d.duty[pwm::kRightForward], cp.omega_max_radps) -
-                           pwm::table_omega_from_duty(d.duty[pwm::kRightBack], cp.omega_max_radps);
+    const msg::PwmDuty& d = pwm_out.duty();
+    const double w_left = pwm::table_omega_from_duty(d.duty[msg::kLeftForward], cp.omega_max_radps) -
+                          pwm::table_omega_from_duty(d.duty[msg::kLeftBack], cp.omega_max_radps);
+    const double w_right = pwm::table_omega_from_duty(d.duty[msg::kRightForward], cp.omega_max_radps) -
+                           pwm::table_omega_from_duty(d.duty[msg::kRightBack], cp.omega_max_radps);
     const double dt = 1e-3, tau = 0.08;
     v_left += (w_left * cp.wheel_radius_m - v_left) * dt / tau;
     v_right += (w_right * cp.wheel_radius_m - v_right) * dt / tau;
@@ -94,16 +92,16 @@ struct Loop {
     p += v * dt * Eigen::Vector2d(std::cos(theta), std::sin(theta));
 
     // The node, slots fastest first.
-    if (tick % 100 == 0 && laser_alive) sensors.write(tick, controller::SensorStamps{tick, true});
+    if (tick % 100 == 0 && laser_alive) sensors.write(tick, msg::SensorStamps{tick, true});
     if (tick % 10 == 0) {
-      Pose pose{};
-      pose.p_nf_m = p;
-      pose.heading_rad = guidance::wrap_pi(theta);
+      msg::Pose pose{};
+      pose.x_m = p.x();
+      pose.y_m = p.y();
+      pose.heading_rad = msg::wrap_pi(theta);
       pose.speed_mps = v;
       pose.stamp_tick = tick;
       pose.valid = true;
-      pose_nav.write(tick, pose);
-      pose_ctl.write(tick, pose);
+      this->pose.write(tick, pose);
     }
     if (tick % 20 == 0) {
       ctl.release(rt::Release{tick, 20, 2});
@@ -113,7 +111,7 @@ struct Loop {
       wp.release(rt::Release{tick, 100, 3});
       vt.release(rt::Release{tick, 100, 3});
       follower.release(rt::Release{tick, 100, 3});
-      log.push_back(Sample{tick, p, vt.position(), field.value(p), field.gradient(p), guidance::wrap_pi(theta),
+      log.push_back(Sample{tick, p, vt.position(), field.value(p), field.gradient(p), msg::wrap_pi(theta),
                            follower.command().heading_rad, follower.state(), follower.skirt_side(),
                            wp.status().index, vt.status().waiting});
     }
@@ -251,7 +249,7 @@ TEST(GuidanceLoop, StartingInsideARestrictedAreaLeadsOutAlongMinusGradient) {
     ASSERT_TRUE(s.state == FollowerState::Escape) << i;
     // The command is −∇f where the vehicle is, at every release.
     EXPECT_NEAR(s.cmd_heading, std::atan2(-s.grad.y(), -s.grad.x()), 1e-9) << i;
-    if (aligned == 0 && std::fabs(guidance::wrap_pi(s.heading - s.cmd_heading)) < 0.1) aligned = i;
+    if (aligned == 0 && std::fabs(msg::wrap_pi(s.heading - s.cmd_heading)) < 0.1) aligned = i;
   }
   ASSERT_GT(aligned, 0u) << "never turned onto −∇f";
   // Once turned onto it, the tank drives along −∇f (within 6°) and the exposure
@@ -259,7 +257,7 @@ TEST(GuidanceLoop, StartingInsideARestrictedAreaLeadsOutAlongMinusGradient) {
   for (size_t i = aligned + 1; i + 1 < loop.log.size(); ++i) {
     const Eigen::Vector2d step = loop.log[i + 1].p - loop.log[i].p;
     const Eigen::Vector2d down = -loop.log[i].grad;
-    EXPECT_LT(std::acos(step.normalized().dot(down.normalized())), 6.0 * kPi / 180.0) << i;
+    EXPECT_LT(std::acos(step.normalized().dot(down.normalized())), 6.0 * msg::kPi / 180.0) << i;
     EXPECT_LT(loop.log[i + 1].f, loop.log[i].f) << i;
   }
   ASSERT_TRUE(loop.run_to_stop(90.0));
@@ -319,7 +317,7 @@ TEST(GuidanceLoop, TheLastWaypointStopsTheVehicle) {
   loop.run(10.0, [] { return false; });
   EXPECT_LT((loop.p - at_stop).norm(), 0.05);
   EXPECT_LT(std::fabs(loop.v_left) + std::fabs(loop.v_right), 1e-6);
-  for (int c = 0; c < pwm::kChannels; ++c) EXPECT_EQ(loop.pwm_out.duty().duty[c], 0.0);
+  for (int c = 0; c < msg::kPwmChannels; ++c) EXPECT_EQ(loop.pwm_out.duty().duty[c], 0.0);
   loop.summary("thesis Table 7.1 course");
   if (HasFailure()) loop.dump("course");
 }
@@ -387,7 +385,7 @@ TEST(GuidanceLoop, AnUnreachableWaypointIsReportedInBoundedTime) {
   const Eigen::Vector2d goal[1] = {centre};
   Loop loop(goal, 1);
   for (int k = 0; k < 6; ++k) {
-    const double a = k * kPi / 3.0;
+    const double a = k * msg::kPi / 3.0;
     loop.field.add(centre + Eigen::Vector2d(std::cos(a), std::sin(a)), kSigma);
   }
   const bool reported = loop.run(120.0, [&] { return loop.follower.state() == FollowerState::Trapped; });

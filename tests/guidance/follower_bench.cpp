@@ -10,13 +10,14 @@ using namespace ugv;
 
 namespace {
 
-constexpr rt::SlotDecl kNav{"nav", 100, 0, 3000, {nullptr}};
 
 void run(benchmark::State& state, bool worst) {
   guidance::test::GaussianField field{guidance::test::kFr};
-  rt::RateTransition<guidance::Pose> pose{kNav, kNav};
-  guidance::WaypointStatus wp{};
-  guidance::VtStatus vt{};
+  rt::Out<msg::Pose> pose;
+  rt::Out<msg::WaypointStatus> wp_out;
+  rt::Out<msg::VtStatus> vt_out;
+  msg::WaypointStatus wp{};
+  msg::VtStatus vt{};
   wp.active = true;
   wp.generation = 1;
   vt.active = true;
@@ -31,10 +32,15 @@ void run(benchmark::State& state, bool worst) {
     field.add(Eigen::Vector2d(-2.0, 1.0), guidance::test::kSigma);
   }
   guidance::Follower follower;
-  follower.connect(&pose, &wp, &vt, &field, nullptr);
+  wp_out.write(0, wp);
+  vt_out.write(0, vt);
+  follower.pose.bind(pose);
+  follower.waypoints.bind(wp_out);
+  follower.vt.bind(vt_out);
+  follower.field.bind(field);
   uint32_t tick = 0;
   for (auto _ : state) {
-    guidance::Pose p{};
+    msg::Pose p{};
     p.valid = true;
     p.stamp_tick = tick;
     pose.write(tick, p);

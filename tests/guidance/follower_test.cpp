@@ -6,26 +6,26 @@
 
 #include "tests/guidance/gaussian_field.hpp"
 #include "tests/portable/ugv_test.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv;
 using guidance::Follower;
 using guidance::FollowerState;
-using guidance::Pose;
+using msg::Pose;
 using guidance::test::GaussianField;
 using guidance::test::kFr;
 using guidance::test::kSigma;
 
 namespace {
 
-constexpr rt::SlotDecl kNav{"nav", 100, 0, 1000, {nullptr}};
-constexpr double kPi = 3.14159265358979323846;
-
 // One follower with its inputs held by the test: the vehicle, the VT, the current
 // waypoint (at the VT unless moved), the field. One step = one 0.1 s release.
 struct Rig {
-  rt::RateTransition<Pose> pose{kNav, kNav};
-  guidance::WaypointStatus wp{};
-  guidance::VtStatus vt{};
+  rt::Out<msg::Pose> pose;
+  rt::Out<msg::WaypointStatus> wp_out;
+  rt::Out<msg::VtStatus> vt_out;
+  msg::WaypointStatus wp{};
+  msg::VtStatus vt{};
   GaussianField field{kFr};
   Follower f;
   Eigen::Vector2d vehicle{0.0, 0.0};
@@ -38,7 +38,10 @@ struct Rig {
     wp.generation = 1;
     wp.count = 1;
     vt.active = true;
-    f.connect(&pose, &wp, &vt, &field, nullptr);
+    f.pose.bind(pose);
+    f.waypoints.bind(wp_out);
+    f.vt.bind(vt_out);
+    f.field.bind(field);
   }
   void target(double x, double y) {
     vt.p_nf_m = Eigen::Vector2d(x, y);
@@ -46,12 +49,15 @@ struct Rig {
   }
   void step(bool fresh_pose = true) {
     if (fresh_pose) pose_stamp = tick;
-    Pose p{};
-    p.p_nf_m = vehicle;
+    msg::Pose p{};
+    p.x_m = vehicle.x();
+    p.y_m = vehicle.y();
     p.heading_rad = heading_rad;
     p.valid = true;
     p.stamp_tick = pose_stamp;
     pose.write(tick, p);
+    wp_out.write(tick, wp);
+    vt_out.write(tick, vt);
     f.release(rt::Release{tick, 100, 0});
     tick += 100;
   }
@@ -85,7 +91,7 @@ UGV_TEST(GuidanceFollower, PursuesTheBearingToTheVtWhenNothingIsInTheWay) {
   // South-west: the bearing is in the third quadrant.
   r.target(-1.0, -1.0);
   r.step();
-  UGV_EXPECT_NEAR(r.heading(), -3.0 * kPi / 4.0, 1e-12);
+  UGV_EXPECT_NEAR(r.heading(), -3.0 * msg::kPi / 4.0, 1e-12);
 }
 
 UGV_TEST(GuidanceFollower, SlowsNearTheVtAndStopsInsideItsProximityCircle) {
@@ -157,7 +163,7 @@ UGV_TEST(GuidanceFollower, AtASaddleTakesTheLeastExposedHeadingNearestTheVt) {
   s.field.add(Eigen::Vector2d(0.0, -0.3), kSigma);
   s.target(-3.0, 0.0);
   s.step();
-  UGV_EXPECT_NEAR(std::fabs(s.heading()), kPi, 1e-9);
+  UGV_EXPECT_NEAR(std::fabs(s.heading()), msg::kPi, 1e-9);
 }
 
 // An obstacle just west of the course north, μ = (1.3, −0.2): the sweep to the
@@ -176,7 +182,7 @@ UGV_TEST(GuidanceFollower, SkirtsOnTheSideWhoseSweepTurnsLess) {
     r.step();
     UGV_EXPECT_TRUE(r.f.state() == FollowerState::Skirt);  // start_blocked
     UGV_EXPECT_EQ(r.f.skirt_side(), mirror);
-    UGV_EXPECT_NEAR(r.heading(), 2.0 * kPi / 16.0 * mirror, 1e-12);
+    UGV_EXPECT_NEAR(r.heading(), 2.0 * msg::kPi / 16.0 * mirror, 1e-12);
   }
 }
 
@@ -371,7 +377,7 @@ UGV_TEST(GuidanceFollower, MapQueriesPerReleaseAreBounded) {
   r.field.add(Eigen::Vector2d(0.8, 0.3), kSigma);
   r.field.add(Eigen::Vector2d(0.8, -0.3), kSigma);
   CountingField counting(r.field);
-  r.f.set_field(&counting);
+  r.f.field.bind(counting);
   r.target(3.0, 0.0);
   int worst = 0;
   for (int k = 0; k < 50; ++k) {
@@ -402,7 +408,7 @@ UGV_TEST(GuidanceFollower, AMapThatReturnsNanOrNoLevelHoldsTheVehicle) {
   r.target(3.0, 0.0);
   r.step();
   UGV_EXPECT_TRUE(r.f.state() == FollowerState::Pursue);
-  r.f.set_field(&broken);
+  r.f.field.bind(broken);
   r.step();
   UGV_EXPECT_TRUE(r.f.state() == FollowerState::Hold);
   UGV_EXPECT_NEAR(r.speed(), 0.0, 0.0);

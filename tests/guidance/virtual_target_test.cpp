@@ -5,30 +5,31 @@
 #include "tests/portable/ugv_test.hpp"
 
 using namespace ugv;
-using guidance::Pose;
+using msg::Pose;
 using guidance::VirtualTarget;
 using guidance::VtState;
 using guidance::Waypoints;
 
 namespace {
 
-constexpr rt::SlotDecl kNav{"nav", 100, 0, 1000, {nullptr}};
 
 // The waypoint manager and the VT in nav-slot order, the vehicle put where the
 // test wants it. Defaults: 0.3 m/s, so 0.03 m per 0.1 s release; leash 1.5 m.
 struct Rig {
-  rt::RateTransition<Pose> pose{kNav, kNav};
+  rt::Out<msg::Pose> pose;
   Waypoints wp;
   VirtualTarget vt;
   Eigen::Vector2d vehicle{0.0, 0.0};
   uint32_t tick = 0;
   Rig() {
-    wp.connect(&pose);
-    vt.connect(&wp.status(), &pose);
+    wp.pose.bind(pose);
+    vt.waypoints.bind(wp.status_out);
+    vt.pose.bind(pose);
   }
   void step() {
-    Pose p{};
-    p.p_nf_m = vehicle;
+    msg::Pose p{};
+    p.x_m = vehicle.x();
+    p.y_m = vehicle.y();
     p.valid = true;
     p.stamp_tick = tick;
     pose.write(tick, p);
@@ -44,11 +45,12 @@ struct Rig {
 }  // namespace
 
 UGV_TEST(GuidanceVirtualTarget, StaysIdleWithoutAPose) {
-  rt::RateTransition<Pose> pose{kNav, kNav};
+  rt::Out<msg::Pose> pose;
   Waypoints wp;
   VirtualTarget vt;
-  wp.connect(&pose);
-  vt.connect(&wp.status(), &pose);
+  wp.pose.bind(pose);
+  vt.waypoints.bind(wp.status_out);
+  vt.pose.bind(pose);
   const Eigen::Vector2d one[1] = {{5, 0}};
   wp.load(one, 1);
   for (uint32_t t = 0; t < 1000; t += 100) {
@@ -136,7 +138,7 @@ UGV_TEST(GuidanceVirtualTarget, IsNotHeldByTheLeashWhereTheVehicleCannotSeeIt) {
   Rig r;
   guidance::test::GaussianField field{guidance::test::kFr};
   field.add(Eigen::Vector2d(2.0, 0.0), guidance::test::kSigma);
-  r.vt.connect(&r.wp.status(), &r.pose, &field);
+  r.vt.field.bind(field);
   const Eigen::Vector2d far[1] = {{5.0, 0.0}};
   UGV_ASSERT_TRUE(r.wp.load(far, 1));
   r.steps(46);  // the first release starts it at the vehicle: 45 moves
@@ -151,7 +153,7 @@ UGV_TEST(GuidanceVirtualTarget, IsNotHeldByTheLeashWhereTheVehicleCannotSeeIt) {
 
   // The same leg seen from beside the area: the leash holds the target.
   Rig beside;
-  beside.vt.connect(&beside.wp.status(), &beside.pose, &field);
+  beside.vt.field.bind(field);
   beside.vehicle = Eigen::Vector2d(2.0, 1.0);
   UGV_ASSERT_TRUE(beside.wp.load(far, 1));
   beside.steps(100);

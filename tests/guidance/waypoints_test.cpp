@@ -6,23 +6,22 @@
 #include "tests/portable/ugv_test.hpp"
 
 using namespace ugv;
-using guidance::Pose;
+using msg::Pose;
 using guidance::Waypoints;
 using guidance::WaypointsState;
 
 namespace {
 
-constexpr rt::SlotDecl kNav{"nav", 100, 0, 1000, {nullptr}};
-
 struct Rig {
-  rt::RateTransition<Pose> pose{kNav, kNav};
+  rt::Out<msg::Pose> pose;
   Waypoints wp;
   uint32_t tick = 0;
-  Rig() { wp.connect(&pose); }
+  Rig() { wp.pose.bind(pose); }
   // One nav release with the vehicle at (x, y); a stale pose keeps its old stamp.
   void step(double x, double y, bool fresh = true) {
-    Pose p{};
-    p.p_nf_m = Eigen::Vector2d(x, y);
+    msg::Pose p{};
+    p.x_m = x;
+    p.y_m = y;
     p.valid = true;
     p.stamp_tick = fresh ? tick : 0;
     pose.write(tick, p);

@@ -7,6 +7,7 @@
 #include "hostsim/world/geometry.hpp"
 
 namespace w = ugv::hostsim::world;
+namespace msg = ugv::msg;
 using w::Vector2d;
 
 TEST(HostsimGeometry, RayMeetsCircleAtItsNearSide) {
@@ -41,11 +42,11 @@ TEST(HostsimGeometry, RayMeetsSegment) {
   const auto t = w::ray_segment_m({0, 0}, {1, 0}, s);
   ASSERT_TRUE(t);
   EXPECT_DOUBLE_EQ(*t, 3.0);
-  const Vector2d d = w::Pose::direction(std::atan2(1.0, 3.0));  // through the end (3, 1)
+  const Vector2d d = world::direction(std::atan2(1.0, 3.0));  // through the end (3, 1)
   const auto end = w::ray_segment_m({0, 0}, d, s);
   ASSERT_TRUE(end);
   EXPECT_NEAR(*end, std::sqrt(10.0), 1e-12);
-  EXPECT_FALSE(w::ray_segment_m({0, 0}, w::Pose::direction(std::atan2(1.01, 3.0)), s));
+  EXPECT_FALSE(w::ray_segment_m({0, 0}, world::direction(std::atan2(1.01, 3.0)), s));
   EXPECT_FALSE(w::ray_segment_m({0, 0}, {-1, 0}, s));
   // Along the segment's own line: the nearer end.
   const auto along = w::ray_segment_m({3, -3}, {0, 1}, s);
@@ -64,18 +65,18 @@ TEST(HostsimGeometry, ObstaclesCastReturnsTheNearestWithinRange) {
 
 TEST(HostsimGeometry, BodyToWorldFollowsDesignFrame) {
   // θ = 90° (facing east): body forward is +Y, body right is −X (south).
-  const w::Pose p{1.0, 2.0, std::numbers::pi / 2};
-  const Vector2d f = p.to_world({1, 0});
+  const msg::Pose p{1.0, 2.0, std::numbers::pi / 2};
+  const Vector2d f = w::to_world(p, {1, 0});
   EXPECT_NEAR(f.x(), 1.0, 1e-12);
   EXPECT_NEAR(f.y(), 3.0, 1e-12);
-  const Vector2d r = p.to_world({0, 1});
+  const Vector2d r = w::to_world(p, {0, 1});
   EXPECT_NEAR(r.x(), 0.0, 1e-12);
   EXPECT_NEAR(r.y(), 2.0, 1e-12);
 }
 
 TEST(HostsimGeometry, FootprintClearanceToCircle) {
   const w::Footprint f{0.6, 0.5};
-  const w::Pose p{0, 0, 0};
+  const msg::Pose p{0, 0, 0};
   // Ahead: the front face is at x = 0.3.
   EXPECT_NEAR(w::footprint_circle_clearance_m(p, f, {{1.0, 0.0}, 0.2}), 0.5, 1e-12);
   // To the right: the side at y = 0.25.
@@ -86,13 +87,13 @@ TEST(HostsimGeometry, FootprintClearanceToCircle) {
   EXPECT_LT(w::footprint_circle_clearance_m(p, f, {{0.35, 0.0}, 0.1}), 0.0);
   EXPECT_NEAR(w::footprint_circle_clearance_m(p, f, {{0.35, 0.0}, 0.1}), -0.05, 1e-12);
   // Rotated 90°: the length now lies along Y, so a circle 0.5 m east clears the front by 0.2 − r.
-  const w::Pose east{0, 0, std::numbers::pi / 2};
+  const msg::Pose east{0, 0, std::numbers::pi / 2};
   EXPECT_NEAR(w::footprint_circle_clearance_m(east, f, {{0.0, 0.5}, 0.1}), 0.1, 1e-12);
 }
 
 TEST(HostsimGeometry, FootprintClearanceToSegment) {
   const w::Footprint f{0.6, 0.5};
-  const w::Pose p{0, 0, 0};
+  const msg::Pose p{0, 0, 0};
   EXPECT_NEAR(w::footprint_segment_clearance_m(p, f, {{1.0, -2.0}, {1.0, 2.0}}), 0.7, 1e-12);
   EXPECT_EQ(w::footprint_segment_clearance_m(p, f, {{0.0, -2.0}, {0.0, 2.0}}), 0.0);  // crosses
   EXPECT_EQ(w::footprint_segment_clearance_m(p, f, {{-0.1, 0.0}, {0.1, 0.0}}), 0.0);  // inside

@@ -23,7 +23,7 @@ inline void drive_in_phases(world::World& w, int64_t ms, const world::PwmDuties 
 // scripted state), among fixed obstacles.
 class ScriptedWorld final : public world::WorldView {
  public:
-  world::Pose start;
+  msg::Pose start;
   double speed_mps = 0.0;
   double yaw_rate_radps = 0.0;
   double motor_current_a = 0.0;

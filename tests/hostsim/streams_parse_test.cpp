@@ -27,6 +27,7 @@
 
 namespace s = ugv::hostsim::sensors;
 namespace w = ugv::hostsim::world;
+namespace msg = ugv::msg;
 namespace nmea = ugv::nmea;
 namespace scip = ugv::scip;
 namespace geo = ugv::geo;
@@ -131,7 +132,7 @@ struct Drive {
   }
 
   Drive()
-      : world(w::TankParams{}, w::Pose{0.0, 0.0, 10.0 * kDeg}, obstacles()),
+      : world(w::TankParams{}, msg::Pose{0.0, 0.0, 10.0 * kDeg}, obstacles()),
         gps_params(gps_p()),
         hdt_params(hdt_p()),
         hdg_params(hdg_p()),
@@ -165,7 +166,7 @@ struct Drive {
       const w::VehicleState v = r->world.state_at(t);
       const double bearing = v.pose.heading_rad + s::Urg04lx::step_bearing_rad(step);
       const Eigen::Vector2d dir(std::cos(bearing), std::sin(bearing));
-      const Eigen::Vector2d origin = v.pose.position() + r->lrf_params.mount_forward_m *
+      const Eigen::Vector2d origin = v.pose.position_m() + r->lrf_params.mount_forward_m *
                                                              Eigen::Vector2d(std::cos(v.pose.heading_rad),
                                                                              std::sin(v.pose.heading_rad));
       const std::optional<double> hit = r->world.cast_m(origin, dir, r->lrf_params.max_range_m);
@@ -197,7 +198,7 @@ struct Drive {
         // One epoch per millisecond at most (10 Hz): it is the one just sampled.
         const int64_t te = std::llround(static_cast<double>(epochs) * 1e9 / gps_params.rate_hz);
         const w::VehicleState v = world.state_at(te);
-        gps_truth.push_back({te, v.pose.to_world({gps_params.antenna_forward_m, 0.0}), gps.last_error_m(),
+        gps_truth.push_back({te, world::to_world(v.pose, {gps_params.antenna_forward_m, 0.0}), gps.last_error_m(),
                              v.speed_mps});
       }
       feed(gps_parser, bytes);
@@ -232,7 +233,7 @@ TEST(StreamsParse, HostsimStreamsReadByTheVehiclesParsers) {
 
   // The vehicle moved: a curve of about two metres and a half.
   const w::VehicleState end = r.world.state_at(r.world.time_ns());
-  EXPECT_GT(end.pose.position().norm(), 1.5);
+  EXPECT_GT(end.pose.position_m().norm(), 1.5);
   EXPECT_FALSE(r.world.collided());
   EXPECT_GT(std::abs(end.pose.heading_rad - 10.0 * kDeg), 20.0 * kDeg);
 

@@ -6,8 +6,10 @@
 #include <numbers>
 
 #include "hostsim/world/tank.hpp"
+#include "msg/units.hpp"
 
 namespace w = ugv::hostsim::world;
+namespace msg = ugv::msg;
 
 namespace {
 constexpr double kDt = 0.001;
@@ -24,9 +26,9 @@ w::PwmDuties forward(double left, double right) { return {right, 0.0, left, 0.0}
 
 // Drives until the centre has covered distance_m (or the time runs out).
 double drive_distance(w::Tank& t, double distance_m, double max_s = 200.0) {
-  const w::Vector2d start = t.pose().position();
+  const w::Vector2d start = t.pose().position_m();
   double time = 0.0;
-  while ((t.pose().position() - start).norm() < distance_m && time < max_s) {
+  while ((t.pose().position_m() - start).norm() < distance_m && time < max_s) {
     t.step(kDt);
     time += kDt;
   }
@@ -99,7 +101,7 @@ TEST(HostsimTank, YawRateIsTrackSpeedDifferenceOverEffectiveTrack) {
   for (int i = 0; i < 3000; ++i) t.step(kDt);
   EXPECT_NEAR(t.yaw_rate_radps(), (0.5 - (-0.5)) / 0.55, 1e-9);
   EXPECT_NEAR(t.speed_mps(), 0.0, 1e-12);
-  EXPECT_NEAR(t.pose().position().norm(), 0.0, 1e-9);
+  EXPECT_NEAR(t.pose().position_m().norm(), 0.0, 1e-9);
 }
 
 TEST(HostsimTank, CircleRadiusMatchesTheArcIntegration) {
@@ -131,7 +133,7 @@ TEST(HostsimTank, DefaultDriftOverTenMetresLiesInTheThesisBand) {
     t.step(kDt);
     path += t.speed_mps() * kDt;
   }
-  const double drift_deg = w::wrap_pi(t.pose().heading_rad) / kDeg;
+  const double drift_deg = msg::wrap_pi(t.pose().heading_rad) / kDeg;
   EXPECT_GE(drift_deg, 8.0);
   EXPECT_LE(drift_deg, 12.0);
   EXPECT_NEAR(drift_deg, p.drift_deg_per_10m, 0.01);  // the derivation is exact per metre
@@ -151,7 +153,7 @@ TEST(HostsimTank, DriftIncludesUnequalSlips) {
     t.step(kDt);
     path += t.speed_mps() * kDt;
   }
-  EXPECT_NEAR(w::wrap_pi(t.pose().heading_rad) / kDeg, -9.0, 0.01);
+  EXPECT_NEAR(msg::wrap_pi(t.pose().heading_rad) / kDeg, -9.0, 0.01);
 }
 
 TEST(HostsimTank, EncodersCountSprocketTravelAndWrapAt16Bits) {

@@ -22,7 +22,7 @@ sc::Scenario load(const char* name) {
 // The legs of a mission: from the start through every waypoint.
 std::vector<w::Segment> legs(const sc::Scenario& s) {
   std::vector<w::Segment> out;
-  w::Vector2d from = s.start.position();
+  w::Vector2d from = s.start.position_m();
   for (const auto& wp : s.mission.waypoints) {
     const w::Vector2d to{wp.x_m, wp.y_m};
     out.push_back({from, to});

@@ -7,8 +7,10 @@
 
 #include "hostsim/world/world.hpp"
 #include "tests/hostsim/hostsim_test_support.hpp"
+#include "msg/units.hpp"
 
 namespace w = ugv::hostsim::world;
+namespace msg = ugv::msg;
 
 namespace {
 w::TankParams straight() {
@@ -41,7 +43,7 @@ TEST(HostsimWorld, HeadingInterpolatesAcrossNorth) {
   EXPECT_GT(h0, 6.0);
   EXPECT_LT(h1, 0.01);
   const double half = world.state_at(w::kNsPerMs / 2).pose.heading_rad;
-  EXPECT_NEAR(w::wrap_pi(half - h0), 0.5 * w::wrap_pi(h1 - h0), 1e-12);
+  EXPECT_NEAR(msg::wrap_pi(half - h0), 0.5 * msg::wrap_pi(h1 - h0), 1e-12);
 }
 
 TEST(HostsimWorld, HistoryKeepsItsWindowAndRejectsOlderTimes) {

@@ -18,10 +18,6 @@ using namespace ugv::mapper::test;
 
 namespace {
 
-constexpr rt::SlotDecl kSlots[] = {
-    {"can_rx", 1, 0, 150, {nullptr}},
-    {"nav", 100, 5, 3000, {nullptr}},
-};
 constexpr Circle kCylinder{5.0, 2.0, 0.127};
 
 struct Result {
@@ -37,13 +33,13 @@ struct Result {
 // and the receiver's latency), the pose history fed at 100 Hz as it goes.
 Result drive_past(const Trajectory& traj, double t0, double t1, uint64_t seed, ClusterMode mode) {
   static pose_history::PoseHistoryBuffer<384> history;
-  static Scan scan;
+  static msg::Scan scan;
   history.clear();
-  rt::RateTransition<Scan> scans{kSlots[0], kSlots[1]};
+  rt::Out<msg::Scan> scans;  // from the 1 ms CAN slot: held for the 100 ms nav slot
   MapperConfig cfg;
   cfg.mode = mode;
   Mapper m(history, cfg);
-  m.connect(&scans);
+  m.scans.bind(scans);
   ScanWorld w;
   w.cylinders = {kCylinder};
   w.noise_m = 0.01;

@@ -8,6 +8,7 @@
 
 #include "machines/mapper/clusters.hpp"
 #include "tests/mapper/scan_sim.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv;
 using namespace ugv::mapper;
@@ -17,7 +18,7 @@ namespace {
 
 pose_history::PoseHistoryBuffer<384> g_history;
 ScanPoints g_points;
-Scan g_scan;
+msg::Scan g_scan;
 
 const Trajectory kAtOrigin = [](double) { return TruePose{0.0, 0.0, 0.0}; };
 
@@ -28,7 +29,7 @@ void still_at_origin() {
 
 // Points from explicit ranges starting at `first_step` (0 = no return).
 void scan_of(uint16_t first_step, const std::vector<uint16_t>& ranges) {
-  g_scan = Scan{};
+  g_scan = msg::Scan{};
   g_scan.start_us = 100000;
   g_scan.first_step = first_step;
   g_scan.last_step = static_cast<uint16_t>(first_step + ranges.size() - 1);
@@ -150,7 +151,7 @@ TEST(CircleFit, ExactArcsOfKnownCircles) {
   // 201 points: fitted on every 4th (51 <= 64), just as exactly.
   std::vector<std::pair<double, double>> p;
   for (int k = 0; k <= 200; ++k) {
-    const double a = kPi / 2 + (k / 200.0 - 0.5) * 120 * kDeg;
+    const double a = msg::kPi / 2 + (k / 200.0 - 0.5) * 120 * kDeg;
     p.push_back({-1.0 + 0.3 * std::cos(a), 2.0 + 0.3 * std::sin(a)});
   }
   points_of(p);
@@ -239,7 +240,7 @@ TEST(CircleFit, RefusesWhatIsNotACylinder) {
   // A zigzag of +-4 cm around a 0.2 m circle: not a clean surface.
   p.clear();
   for (int k = -10; k <= 10; ++k) {
-    const double a = kPi + k * 0.12;
+    const double a = msg::kPi + k * 0.12;
     const double r = 0.2 + ((k & 1) != 0 ? 0.04 : -0.04);
     p.push_back({3.0 + r * std::cos(a), r * std::sin(a)});
   }

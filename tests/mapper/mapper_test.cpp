@@ -15,16 +15,11 @@ using namespace ugv::mapper::test;
 
 namespace {
 
-constexpr rt::SlotDecl kSlots[] = {
-    {"can_rx", 1, 0, 150, {nullptr}},
-    {"nav", 100, 5, 3000, {nullptr}},
-};
-
 // A static scene: the vehicle at (1, 2) facing east, a cylinder 1.5 m ahead.
 struct Bench {
   pose_history::PoseHistoryBuffer<384> history;
-  rt::RateTransition<Scan> scans{kSlots[0], kSlots[1]};
-  Scan scan{};
+  rt::Out<msg::Scan> scans;  // from the 1 ms CAN slot: held for the 100 ms nav slot
+  msg::Scan scan{};
   ScanWorld world;
   Trajectory traj = [](double) { return TruePose{1.0, 2.0, 90 * kDeg}; };
   uint32_t seq = 0;
@@ -53,10 +48,10 @@ TEST(Mapper, MapsAStaticCylinderIntoTheTracksAndThePtem) {
   Bench b;
   MapperConfig cfg;
   Mapper m(b.history, cfg);
-  m.connect(&b.scans);
+  m.scans.bind(b.scans);
   std::printf("sizeof(Mapper) = %zu bytes, sizeof(PoseHistoryBuffer<384>) = %zu bytes, "
-              "sizeof(Track) = %zu, sizeof(Scan) = %zu, sizeof(ScanPoints) = %zu\n",
-              sizeof(Mapper), sizeof(b.history), sizeof(Track), sizeof(Scan), sizeof(ScanPoints));
+              "sizeof(Track) = %zu, sizeof(msg::Scan) = %zu, sizeof(ScanPoints) = %zu\n",
+              sizeof(Mapper), sizeof(b.history), sizeof(Track), sizeof(msg::Scan), sizeof(ScanPoints));
   EXPECT_EQ(m.state(), MapperState::NoScan);
   EXPECT_FALSE(m.fresh());
   b.poses_until(2000000);
@@ -89,7 +84,7 @@ TEST(Mapper, MapsAStaticCylinderIntoTheTracksAndThePtem) {
 TEST(Mapper, WaitsForThePoseAndCatchesUp) {
   Bench b;
   Mapper m(b.history);
-  m.connect(&b.scans);
+  m.scans.bind(b.scans);
   b.poses_until(1050000);
   // A scan whose last return (70.8 ms after its start) is after the newest pose.
   b.send_scan(1000000);
@@ -114,7 +109,7 @@ TEST(Mapper, GivesUpOnAPoseThatNeverComes) {
   Bench b;
   MapperConfig cfg;  // max_wait 3 releases, stale 5
   Mapper m(b.history, cfg);
-  m.connect(&b.scans);
+  m.scans.bind(b.scans);
   b.poses_until(1200000);
   b.send_scan(1000000);
   b.release(m);
@@ -140,7 +135,7 @@ TEST(Mapper, GivesUpOnAPoseThatNeverComes) {
 TEST(Mapper, AWaitFromSilenceEndsStale) {
   Bench b;
   Mapper m(b.history);
-  m.connect(&b.scans);
+  m.scans.bind(b.scans);
   b.send_scan(1000000);  // no pose at all yet
   b.release(m);
   ASSERT_EQ(m.state(), MapperState::WaitPose);
@@ -153,7 +148,7 @@ TEST(Mapper, AWaitFromSilenceEndsStale) {
 TEST(Mapper, CountsBadOldLostAndSupersededScans) {
   Bench b;
   Mapper m(b.history);
-  m.connect(&b.scans);
+  m.scans.bind(b.scans);
   b.poses_until(5000000);  // the history holds 1.17 .. 5.0 s (384 poses)
   b.send_scan(500000);     // older than the history
   b.release(m);
@@ -187,7 +182,7 @@ TEST(Mapper, ClampsAnObstacleTooLargeForOneGaussian) {
   MapperConfig cfg;
   cfg.restricted_level = 1.0;  // rho_max = 1/sqrt(pi e) = 0.342 m < 0.127 + 0.35
   Mapper m(b.history, cfg);
-  m.connect(&b.scans);
+  m.scans.bind(b.scans);
   b.poses_until(2000000);
   for (int k = 0; k < 3; ++k) {
     b.send_scan(1000000 + k * 100000);
@@ -203,7 +198,7 @@ TEST(Mapper, ThesisModeMapsTheGrowingCircle) {
   MapperConfig cfg;
   cfg.mode = ClusterMode::ThesisGrowing;
   Mapper m(b.history, cfg);
-  m.connect(&b.scans);
+  m.scans.bind(b.scans);
   b.poses_until(2000000);
   for (int k = 0; k < 3; ++k) {
     b.send_scan(1000000 + k * 100000);
@@ -225,7 +220,7 @@ TEST(Mapper, AFixedMapIsKeptWhileScansStillBuildTracks) {
   Bench b;
   MapperConfig cfg;
   Mapper m(b.history, cfg);
-  m.connect(&b.scans);
+  m.scans.bind(b.scans);
   const Eigen::Vector2d centres[] = {{2.74, 5.94}, {0.60, 6.15}};
   const double radii[] = {0.127, 0.2};
   EXPECT_EQ(m.fix_map(centres, radii, 2), 2u);

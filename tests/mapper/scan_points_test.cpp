@@ -10,6 +10,7 @@
 
 #include "machines/mapper/scan_points.hpp"
 #include "tests/mapper/scan_sim.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv;
 using namespace ugv::mapper;
@@ -19,7 +20,7 @@ namespace {
 
 pose_history::PoseHistoryBuffer<384> g_history;
 ScanPoints g_points;
-Scan g_scan;
+msg::Scan g_scan;
 
 void still_history(double x, double y, double heading) {
   g_history.clear();
@@ -28,7 +29,7 @@ void still_history(double x, double y, double heading) {
 
 // A one-return scan at `step`, range r_mm, starting at t = 50 ms.
 void one_return(uint16_t step, uint16_t r_mm) {
-  g_scan = Scan{};
+  g_scan = msg::Scan{};
   g_scan.start_us = 50000;
   g_scan.first_step = step;
   g_scan.last_step = step;
@@ -40,21 +41,21 @@ void one_return(uint16_t step, uint16_t r_mm) {
 
 TEST(ScanPoints, StepGeometry) {
   // Step 384 is straight ahead, 128 is 90 deg to the right, 640 90 deg left.
-  EXPECT_NEAR(step_bearing_rad(384), 0.0, 1e-15);
-  EXPECT_NEAR(step_bearing_rad(128), kPi / 2, 1e-15);
-  EXPECT_NEAR(step_bearing_rad(640), -kPi / 2, 1e-15);
-  EXPECT_NEAR(step_bearing_rad(44), 119.53125 * kDeg, 1e-12);
+  EXPECT_NEAR(msg::step_bearing_rad(384), 0.0, 1e-15);
+  EXPECT_NEAR(msg::step_bearing_rad(128), msg::kPi / 2, 1e-15);
+  EXPECT_NEAR(msg::step_bearing_rad(640), -msg::kPi / 2, 1e-15);
+  EXPECT_NEAR(msg::step_bearing_rad(44), 119.53125 * kDeg, 1e-12);
   // 100 ms / 1024 = 97.65625 us a step; step 725 at 70.8 ms.
-  EXPECT_NEAR(step_time_offset_us(1), 97.65625, 1e-12);
-  EXPECT_EQ(expected_returns(44, 725, 1), 682);
-  EXPECT_EQ(expected_returns(44, 725, 2), 341);
-  EXPECT_EQ(expected_returns(44, 725, 3), 228);
-  Scan s;
+  EXPECT_NEAR(msg::step_time_offset_us(1), 97.65625, 1e-12);
+  EXPECT_EQ(msg::expected_returns(44, 725, 1), 682);
+  EXPECT_EQ(msg::expected_returns(44, 725, 2), 341);
+  EXPECT_EQ(msg::expected_returns(44, 725, 3), 228);
+  msg::Scan s;
   s.start_us = 1000;
   s.count = 682;
-  EXPECT_EQ(return_time_us(s, 681), 1000u + 70801u);  // 725 * 97.65625 = 70800.78
+  EXPECT_EQ(msg::return_time_us(s, 681), 1000u + 70801u);  // 725 * 97.65625 = 70800.78
   s.cluster_count = 2;
-  EXPECT_NEAR(return_step(s, 0), 44.5, 0.0);
+  EXPECT_NEAR(msg::return_step(s, 0), 44.5, 0.0);
 }
 
 TEST(ScanPoints, HandPlacedReturns) {
@@ -100,7 +101,7 @@ TEST(ScanPoints, HandPlacedReturns) {
 
 TEST(ScanPoints, DropsErrorCodesAndFarRanges) {
   still_history(0, 0, 0);
-  g_scan = Scan{};
+  g_scan = msg::Scan{};
   g_scan.start_us = 50000;
   g_scan.first_step = 380;
   g_scan.last_step = 385;
@@ -296,9 +297,9 @@ TEST(ScanPoints, IncrementalRotationMatchesDirectEvaluation) {
     double worst = 0.0;
     for (uint16_t i = 0; i < g_scan.count; ++i) {
       ASSERT_TRUE(g_points.is_valid(i));
-      pose_history::PoseEstimate p;
-      ASSERT_EQ(g_history.at(return_time_us(g_scan, i), p), pose_history::Lookup::Ok);
-      const double a = step_bearing_rad(return_step(g_scan, i));
+      msg::Pose p;
+      ASSERT_EQ(g_history.at(msg::return_time_us(g_scan, i), p), pose_history::Lookup::Ok);
+      const double a = msg::step_bearing_rad(msg::return_step(g_scan, i));
       const double r = g_scan.range_mm[i] * 1e-3;
       const double c = std::cos(p.heading_rad), s = std::sin(p.heading_rad);
       const double x = p.x_m + c * 0.12 - s * 0.04 + r * std::cos(p.heading_rad + a);

@@ -13,13 +13,12 @@
 #include <functional>
 #include <vector>
 
-#include "machines/mapper/scan.hpp"
+#include "msg/scan.hpp"
 #include "machines/pose_history/pose_history.hpp"
+#include "msg/units.hpp"
 
 namespace ugv::mapper::test {
-
-inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kDeg = kPi / 180.0;
+inline constexpr double kDeg = msg::kPi / 180.0;
 
 struct TruePose {
   double x_m;
@@ -54,9 +53,9 @@ class Rng {
     const double u1 = uniform();
     const double u2 = uniform();
     const double m = std::sqrt(-2.0 * std::log(u1));
-    spare_ = m * std::sin(2.0 * kPi * u2);
+    spare_ = m * std::sin(2.0 * msg::kPi * u2);
     have_spare_ = true;
-    return m * std::cos(2.0 * kPi * u2);
+    return m * std::cos(2.0 * msg::kPi * u2);
   }
 
  private:
@@ -70,24 +69,24 @@ inline void fill_history(pose_history::PoseHistory& h, const Trajectory& traj, u
                          uint32_t to_us, uint32_t period_us = 10000) {
   for (uint32_t t = from_us; static_cast<int32_t>(t - to_us) <= 0; t += period_us) {
     const TruePose p = traj(t * 1e-6);
-    pose_history::Pose q;
+    pose_history::PoseRecord q;
     q.t_us = t;
     q.x_m = static_cast<float>(p.x_m);
     q.y_m = static_cast<float>(p.y_m);
-    q.heading_rad = static_cast<float>(pose_history::wrap_angle_rad(p.heading_rad));
+    q.heading_rad = static_cast<float>(msg::wrap_pi(p.heading_rad));
     q.speed_mps = static_cast<float>(p.speed_mps);
     h.push(q);
   }
 }
 
-inline double return_step_of(const Scan& s, uint16_t i) {
+inline double return_step_of(const msg::Scan& s, uint16_t i) {
   return s.first_step + i * static_cast<double>(s.cluster_count) + (s.cluster_count - 1) * 0.5;
 }
 // Bearing of step s, positive to the right: the sensor counts counter-clockwise
 // from step 384 at 1024 steps a turn.
-inline double bearing_of_step(double step) { return (384.0 - step) * 2.0 * kPi / 1024.0; }
+inline double bearing_of_step(double step) { return (384.0 - step) * 2.0 * msg::kPi / 1024.0; }
 // Exact time of a step after the scan's start (100 ms a revolution).
-inline double step_time_s(const Scan& s, double step) {
+inline double step_time_s(const msg::Scan& s, double step) {
   return s.start_us * 1e-6 + step * 0.1 / 1024.0;
 }
 
@@ -132,15 +131,15 @@ struct ScanWorld {
 
 // A full 682-return scan starting at start_us; with truth_x/y (if given) the
 // exact world point of each return (NaN where there is none).
-inline void synth_scan(Scan& scan, uint32_t start_us, const Trajectory& traj, const ScanWorld& w,
+inline void synth_scan(msg::Scan& scan, uint32_t start_us, const Trajectory& traj, const ScanWorld& w,
                        Rng* rng, std::vector<double>* truth_x = nullptr,
                        std::vector<double>* truth_y = nullptr, uint8_t cluster = 1) {
-  scan = Scan{};
+  scan = msg::Scan{};
   scan.start_us = start_us;
-  scan.first_step = kFirstMeasurableStep;
-  scan.last_step = kLastMeasurableStep;
+  scan.first_step = msg::kFirstMeasurableStep;
+  scan.last_step = msg::kLastMeasurableStep;
   scan.cluster_count = cluster;
-  scan.count = expected_returns(scan.first_step, scan.last_step, cluster);
+  scan.count = msg::expected_returns(scan.first_step, scan.last_step, cluster);
   if (truth_x != nullptr) truth_x->assign(scan.count, NAN);
   if (truth_y != nullptr) truth_y->assign(scan.count, NAN);
   for (uint16_t i = 0; i < scan.count; ++i) {

@@ -15,7 +15,7 @@ namespace {
 
 pose_history::PoseHistoryBuffer<384> g_history;
 ScanPoints g_points;
-Scan g_scan;
+msg::Scan g_scan;
 
 // The vehicle at (x, y) facing north; one scan of world w.
 void scan_from(double x, double y, const ScanWorld& w) {

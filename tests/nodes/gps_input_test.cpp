@@ -12,8 +12,8 @@
 
 using namespace ugv;
 using namespace ugv::can;
-using ugv::dead_reckoning::FixQuality;
-using ugv::dead_reckoning::GpsFix;
+using msg::FixQuality;
+using msg::GpsFix;
 using ugv::nodes::master::GpsInput;
 using ugv::nodes::master::GpsInputConfig;
 
@@ -23,15 +23,14 @@ constexpr double kLat0 = 32.7299, kLon0 = -97.1139;
 
 struct Harness {
   NodeMonitor clock{"gps_clock"};
-  rt::SlotDecl slot{"can_rx", 1, 0, 100, {}};
-  rt::RateTransition<GpsFix> out{slot, slot};
   GpsInput input;
+  rt::In<GpsFix> out;
   uint32_t tick = 1000;
   uint32_t last_seq = 0;
   std::vector<GpsFix> fixes;
 
   explicit Harness(const GpsInputConfig& config = GpsInputConfig{}) : input(config, clock, "gps_input") {
-    input.connect(&out);
+    out.bind(input.fixes);
   }
   // The gps_lrf node's clock runs 7 ms behind ours.
   void heartbeat() {

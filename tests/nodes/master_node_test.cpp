@@ -19,13 +19,12 @@
 #include "machines/can/signal_codec.hpp"
 #include "machines/geo/local_frame.hpp"
 #include "runtime/coverage.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv;
 namespace node = ugv::nodes::master;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kWheelRadiusM = 0.04;
 constexpr double kTrackWidthM = 0.5;
 constexpr double kCountsPerM = 1000.0;
@@ -43,31 +42,31 @@ struct TruthState {
 
 class Plant {
  public:
-  void set_duty(const pwm::PwmDuty& d) { duty_ = d; }
+  void set_duty(const msg::PwmDuty& d) { duty_ = d; }
   void step(double dt_s) {
     const double om = controller::kDefaultOmegaMaxRadps;
-    const double wl = pwm::table_omega_from_duty(duty_.duty[pwm::kLeftForward], om) -
-                      pwm::table_omega_from_duty(duty_.duty[pwm::kLeftBack], om);
-    const double wr = pwm::table_omega_from_duty(duty_.duty[pwm::kRightForward], om) -
-                      pwm::table_omega_from_duty(duty_.duty[pwm::kRightBack], om);
+    const double wl = pwm::table_omega_from_duty(duty_.duty[msg::kLeftForward], om) -
+                      pwm::table_omega_from_duty(duty_.duty[msg::kLeftBack], om);
+    const double wr = pwm::table_omega_from_duty(duty_.duty[msg::kRightForward], om) -
+                      pwm::table_omega_from_duty(duty_.duty[msg::kRightBack], om);
     const double vl = wl * kWheelRadiusM, vr = wr * kWheelRadiusM;
     const double v = 0.5 * (vl + vr);
     const double yaw_rate = (vl - vr) / kTrackWidthM;  // clockwise positive
     const double mid = s_.heading_rad + 0.5 * yaw_rate * dt_s;
     s_.x_m += v * dt_s * std::cos(mid);
     s_.y_m += v * dt_s * std::sin(mid);
-    s_.heading_rad = std::remainder(s_.heading_rad + yaw_rate * dt_s, 2 * kPi);
+    s_.heading_rad = std::remainder(s_.heading_rad + yaw_rate * dt_s, 2 * msg::kPi);
     left_m_ += vl * dt_s;
     right_m_ += vr * dt_s;
   }
-  dead_reckoning::EncoderCounts counts() const {
-    dead_reckoning::EncoderCounts c;
+  msg::EncoderCounts counts() const {
+    msg::EncoderCounts c;
     c.left = static_cast<uint16_t>(static_cast<int64_t>(std::llround(left_m_ * kCountsPerM)) & 0xFFFF);
     c.right = static_cast<uint16_t>(static_cast<int64_t>(std::llround(right_m_ * kCountsPerM)) & 0xFFFF);
     return c;
   }
   const TruthState& state() const { return s_; }
-  const pwm::PwmDuty& duty() const { return duty_; }
+  const msg::PwmDuty& duty() const { return duty_; }
   bool stopped() const {
     for (double d : duty_.duty) {
       if (d != 0.0) return false;
@@ -77,7 +76,7 @@ class Plant {
 
  private:
   TruthState s_{};
-  pwm::PwmDuty duty_{};
+  msg::PwmDuty duty_{};
   double left_m_ = 0, right_m_ = 0;
 };
 
@@ -138,12 +137,12 @@ class Rig {
   const std::vector<TruthState>& history() const { return truth_; }
 
  private:
-  static bool read_encoders(void* self, dead_reckoning::EncoderCounts& counts) {
+  static bool read_encoders(void* self, msg::EncoderCounts& counts) {
     auto* r = static_cast<Rig*>(self);
     counts = r->plant_.counts();
     return r->encoders;
   }
-  static void write_pwm(void* self, const pwm::PwmDuty& d) { static_cast<Rig*>(self)->plant_.set_duty(d); }
+  static void write_pwm(void* self, const msg::PwmDuty& d) { static_cast<Rig*>(self)->plant_.set_duty(d); }
   static bool master_tx(void* self, const can::CanFrame& f) {
     static_cast<Rig*>(self)->master_frames_.push_back(f);
     return true;
@@ -169,7 +168,7 @@ class Rig {
 
   void compass_frame() {
     can::CanFrame f = can::make_frame(can::message(can::id::compass_heading));
-    can::pack_cyclic(f, can::compass_heading::heading_deg, plant_.state().heading_rad * 180.0 / kPi, 360.0);
+    can::pack_cyclic(f, can::compass_heading::heading_deg, plant_.state().heading_rad * 180.0 / msg::kPi, 360.0);
     can::pack_raw(f, can::compass_heading::sample_time_us, master_us() + kCompassClockOffsetUs);
     send(f);
   }
@@ -213,9 +212,9 @@ class Rig {
   void scan(uint32_t start_tick) {
     can::LaserScan& s = scan_;
     s.cluster = 1;
-    s.first_step = mapper::kFirstMeasurableStep;
-    s.last_step = mapper::kLastMeasurableStep;
-    s.count = mapper::kMaxReturns;
+    s.first_step = msg::kFirstMeasurableStep;
+    s.last_step = msg::kLastMeasurableStep;
+    s.count = msg::kMaxReturns;
     s.start_time_us = start_tick * 1000u + kGpsLrfClockOffsetUs;
     for (uint16_t i = 0; i < s.count; ++i) {
       const double step = s.first_step + i;
@@ -225,8 +224,8 @@ class Rig {
       const TruthState& b = truth_[k + 1];
       const double f = t_ms - std::floor(t_ms);
       TruthState at{a.x_m + f * (b.x_m - a.x_m), a.y_m + f * (b.y_m - a.y_m),
-                    a.heading_rad + f * std::remainder(b.heading_rad - a.heading_rad, 2 * kPi)};
-      s.range_mm[i] = cast_mm(at, mapper::step_bearing_rad(step));
+                    a.heading_rad + f * std::remainder(b.heading_rad - a.heading_rad, 2 * msg::kPi)};
+      s.range_mm[i] = cast_mm(at, msg::step_bearing_rad(step));
     }
     if (scan_sender_.submit(s)) last_scan_start_tick_ = start_tick;
   }

@@ -1,19 +1,20 @@
-// Pose history: interpolation with hand-computed values, the ±pi seam, the
+// PoseRecord history: interpolation with hand-computed values, the ±pi seam, the
 // clock wrap, the ring overwrite, and every way a query can fall outside.
 #include "machines/pose_history/pose_history.hpp"
 #include "machines/pose_history/pose_recorder.hpp"
 #include "tests/portable/ugv_test.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv;
 using pose_history::Lookup;
-using pose_history::Pose;
-using pose_history::PoseEstimate;
+using pose_history::PoseRecord;
+using msg::Pose;
 
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-Pose pose(uint32_t t_us, float x, float y, float h, float v) {
-  Pose p;
+PoseRecord pose(uint32_t t_us, float x, float y, float h, float v) {
+  PoseRecord p;
   p.t_us = t_us;
   p.x_m = x;
   p.y_m = y;
@@ -31,7 +32,7 @@ UGV_TEST(PoseHistory, InterpolatesLinearlyBetweenTwoPoses) {
   g_history.clear();
   UGV_ASSERT_TRUE(g_history.push(pose(1000, 1.0f, 2.0f, 0.1f, 0.5f)));
   UGV_ASSERT_TRUE(g_history.push(pose(11000, 2.0f, 0.0f, 0.3f, 1.5f)));
-  PoseEstimate e;
+  msg::Pose e;
   // A quarter of the way: 2500 us of 10000 us.
   UGV_ASSERT_TRUE(g_history.at(3500, e) == Lookup::Ok);
   UGV_EXPECT_NEAR(e.x_m, 1.25, 1e-6);
@@ -51,7 +52,7 @@ UGV_TEST(PoseHistory, HeadingTakesTheShortArcAcrossPi) {
   // 179 deg -> -179 deg is a 2 deg turn to the right, through 180 deg.
   g_history.push(pose(0, 0, 0, static_cast<float>(179.0 * kDeg), 0));
   g_history.push(pose(10000, 0, 0, static_cast<float>(-179.0 * kDeg), 0));
-  PoseEstimate e;
+  msg::Pose e;
   UGV_ASSERT_TRUE(g_history.at(2500, e) == Lookup::Ok);
   UGV_EXPECT_NEAR(e.heading_rad, 179.5 * kDeg, 1e-6);
   UGV_ASSERT_TRUE(g_history.at(5000, e) == Lookup::Ok);
@@ -69,7 +70,7 @@ UGV_TEST(PoseHistory, HeadingTakesTheShortArcAcrossPi) {
 
 UGV_TEST(PoseHistory, SaysWhenAQueryIsOutside) {
   g_history.clear();
-  PoseEstimate e;
+  msg::Pose e;
   UGV_EXPECT_TRUE(g_history.at(0, e) == Lookup::Empty);
   UGV_EXPECT_TRUE(g_history.covers(0, 1) == Lookup::Empty);
   for (uint32_t k = 0; k < 10; ++k) g_history.push(pose(50000 + k * 10000, k * 0.1f, 0, 0, 1));
@@ -100,7 +101,7 @@ UGV_TEST(PoseHistory, AGapIsNotInterpolated) {
   g_history.push(pose(10000, 0.01f, 0, 0, 0));
   g_history.push(pose(210000, 1.0f, 0, 0, 0));  // dead reckoning stopped for 200 ms
   g_history.push(pose(220000, 1.01f, 0, 0, 0));
-  PoseEstimate e;
+  msg::Pose e;
   UGV_EXPECT_TRUE(g_history.at(5000, e) == Lookup::Ok);
   UGV_EXPECT_TRUE(g_history.at(100000, e) == Lookup::Gap);
   UGV_EXPECT_TRUE(g_history.at(215000, e) == Lookup::Ok);
@@ -115,7 +116,7 @@ UGV_TEST(PoseHistory, RingOverwritesTheOldest) {
   UGV_EXPECT_EQ(g_small.size(), 8u);
   UGV_EXPECT_EQ(g_small.oldest().t_us, 120000u);
   UGV_EXPECT_EQ(g_small.newest().t_us, 190000u);
-  PoseEstimate e;
+  msg::Pose e;
   UGV_EXPECT_TRUE(g_small.at(115000, e) == Lookup::TooOld);
   // Every interval of the wrapped ring, at a third of the way.
   for (uint32_t k = 12; k < 19; ++k) {
@@ -129,7 +130,7 @@ UGV_TEST(PoseHistory, WorksAcrossTheClockWrap) {
   // 2^32 - 25000 us, then every 10 ms: the third entry is past the wrap.
   const uint32_t t0 = 0xFFFFFFFFu - 24999u;
   for (uint32_t k = 0; k < 6; ++k) g_small.push(pose(t0 + k * 10000u, k * 1.0f, 0, 0, 0));
-  PoseEstimate e;
+  msg::Pose e;
   // t0 + 25000 is 0 after the wrap: 2.5 entries in.
   UGV_ASSERT_TRUE(g_small.at(0u, e) == Lookup::Ok);
   UGV_EXPECT_NEAR(e.x_m, 2.5, 1e-6);
@@ -140,29 +141,41 @@ UGV_TEST(PoseHistory, WorksAcrossTheClockWrap) {
 }
 
 UGV_TEST(PoseHistory, WrapAngle) {
-  UGV_EXPECT_NEAR(pose_history::wrap_angle_rad(3.5 * 3.14159265358979323846),
+  UGV_EXPECT_NEAR(msg::wrap_pi(3.5 * 3.14159265358979323846),
                   -0.5 * 3.14159265358979323846, 1e-12);
-  UGV_EXPECT_NEAR(pose_history::wrap_angle_rad(-3.14159265358979323846), 3.14159265358979323846,
+  UGV_EXPECT_NEAR(msg::wrap_pi(-3.14159265358979323846), 3.14159265358979323846,
                   1e-12);
-  UGV_EXPECT_NEAR(pose_history::wrap_angle_rad(0.25), 0.25, 0.0);
+  UGV_EXPECT_NEAR(msg::wrap_pi(0.25), 0.25, 0.0);
 }
 
 namespace {
-constexpr rt::SlotDecl kDrSlot[] = {{"dr", 10, 0, 100, {nullptr}}};
+// Dead reckoning's pose of tick `tick` at (x, 0), valid unless said otherwise.
+msg::Pose dr_pose(uint32_t tick, double x, bool valid = true) {
+  msg::Pose p;
+  p.x_m = x;
+  p.stamp_tick = tick;
+  p.valid = valid;
+  return p;
+}
 }  // namespace
 
 UGV_TEST(PoseRecorder, RecordsStallsResumesAndRestarts) {
   g_small.clear();
-  rt::RateTransition<Pose> in{kDrSlot[0], kDrSlot[0]};
+  rt::Out<msg::Pose> in;
   pose_history::PoseRecorder rec(g_small, 3);
-  rec.connect(&in);
+  rec.pose.bind(in);
   rec.step(0);
   UGV_EXPECT_TRUE(rec.state() == pose_history::RecorderState::Empty);
-  in.write(10, pose(10000, 1, 0, 0, 0));
+  in.write(5, dr_pose(5, 0.5, false));  // without fresh encoder counts: not history
+  rec.step(5);
+  UGV_EXPECT_TRUE(rec.state() == pose_history::RecorderState::Empty);
+  UGV_EXPECT_EQ(g_small.size(), 0u);
+  in.write(10, dr_pose(10, 1));
   rec.step(10);
   UGV_EXPECT_TRUE(rec.state() == pose_history::RecorderState::Recording);
   UGV_EXPECT_TRUE(rec.fresh());
-  in.write(20, pose(20000, 2, 0, 0, 0));
+  in.write(20, dr_pose(20, 2));
+  UGV_EXPECT_EQ(g_small.newest().t_us, 10000u);  // master clock: tick · 1000 us
   rec.step(20);
   UGV_EXPECT_EQ(g_small.size(), 2u);
   // The same sample held for three releases: a stall.
@@ -173,17 +186,17 @@ UGV_TEST(PoseRecorder, RecordsStallsResumesAndRestarts) {
   UGV_EXPECT_TRUE(rec.state() == pose_history::RecorderState::Stalled);
   UGV_EXPECT_FALSE(rec.fresh());
   // Resumes with a newer pose: kept with the old ones.
-  in.write(60, pose(60000, 6, 0, 0, 0));
+  in.write(60, dr_pose(60, 6));
   rec.step(60);
   UGV_EXPECT_TRUE(rec.state() == pose_history::RecorderState::Recording);
   UGV_EXPECT_EQ(g_small.size(), 3u);
   for (uint32_t t = 70; t <= 90; t += 10) rec.step(t);
   UGV_EXPECT_TRUE(rec.state() == pose_history::RecorderState::Stalled);
   // The source restarted its clock: the history starts again.
-  in.write(100, pose(500, 0, 0, 0, 0));
+  in.write(100, dr_pose(0, 0));
   rec.step(100);
   UGV_EXPECT_TRUE(rec.state() == pose_history::RecorderState::Recording);
   UGV_EXPECT_EQ(rec.restarts(), 1u);
   UGV_EXPECT_EQ(g_small.size(), 1u);
-  UGV_EXPECT_EQ(g_small.newest().t_us, 500u);
+  UGV_EXPECT_EQ(g_small.newest().t_us, 0u);
 }

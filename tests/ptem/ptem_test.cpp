@@ -7,11 +7,11 @@
 
 #include "machines/ptem/ptem.hpp"
 #include "tests/portable/ugv_test.hpp"
+#include "msg/units.hpp"
 
 using namespace ugv;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kE = 2.71828182845904523536;
 
 // Distance from mu along direction (c, s) where the field crosses f_r, by
@@ -32,8 +32,8 @@ double boundary_along(const ptem::Ptem& m, double mx, double my, double c, doubl
 
 UGV_TEST(Ptem, MaxBoundaryRadiusIsOneOverSqrtPiEFr) {
   // By hand: f_r = 1/(pi e) gives exactly 1 m; f_r = 4/(pi e) gives 0.5 m.
-  UGV_EXPECT_NEAR(ptem::max_boundary_radius_m(1.0 / (kPi * kE)), 1.0, 1e-12);
-  UGV_EXPECT_NEAR(ptem::max_boundary_radius_m(4.0 / (kPi * kE)), 0.5, 1e-12);
+  UGV_EXPECT_NEAR(ptem::max_boundary_radius_m(1.0 / (msg::kPi * kE)), 1.0, 1e-12);
+  UGV_EXPECT_NEAR(ptem::max_boundary_radius_m(4.0 / (msg::kPi * kE)), 0.5, 1e-12);
 }
 
 UGV_TEST(Ptem, OneObstacleBoundaryIsRho) {
@@ -47,9 +47,9 @@ UGV_TEST(Ptem, OneObstacleBoundaryIsRho) {
       double s = 0.0;
       UGV_ASSERT_TRUE(ptem::solve_sigma2(rho, f_r, s) == ptem::SolveStatus::Ok);
       // The smaller root: peak at least e times f_r (u = 2 pi s f_r <= 1/e).
-      UGV_EXPECT_TRUE(2.0 * kPi * s * f_r <= 1.0 / kE * (1.0 + 1e-12));
+      UGV_EXPECT_TRUE(2.0 * msg::kPi * s * f_r <= 1.0 / kE * (1.0 + 1e-12));
       // The equation itself, rho^2 = 2 s ln(1/(2 pi s f_r)).
-      UGV_EXPECT_NEAR(2.0 * s * std::log(1.0 / (2.0 * kPi * s * f_r)), rho * rho,
+      UGV_EXPECT_NEAR(2.0 * s * std::log(1.0 / (2.0 * msg::kPi * s * f_r)), rho * rho,
                       1e-12 * rho * rho);
       UGV_EXPECT_NEAR(ptem::boundary_radius_m(s, f_r), rho, 1e-9 * rho);
       // The field's own boundary, in three directions, around an obstacle away
@@ -62,8 +62,8 @@ UGV_TEST(Ptem, OneObstacleBoundaryIsRho) {
         UGV_EXPECT_NEAR(b, rho, 1e-9 * rho);
       }
       // Peak at the centre: 1/(2 pi s).
-      UGV_EXPECT_NEAR(m.value(Eigen::Vector2d(3.0, -2.0)), 1.0 / (2.0 * kPi * s),
-                      1e-12 / (2.0 * kPi * s));
+      UGV_EXPECT_NEAR(m.value(Eigen::Vector2d(3.0, -2.0)), 1.0 / (2.0 * msg::kPi * s),
+                      1e-12 / (2.0 * msg::kPi * s));
     }
   }
 }
@@ -72,10 +72,10 @@ UGV_TEST(Ptem, KnownSigmaForAHandPickedCase) {
   // Pick u = 2 pi s f_r = e^-3 (smaller branch, L = -3): k = -u ln u = 3 e^-3,
   // rho^2 = k / (pi f_r). With f_r = 0.1: s = e^-3 / (0.2 pi).
   const double f_r = 0.1;
-  const double rho = std::sqrt(3.0 * std::exp(-3.0) / (kPi * f_r));
+  const double rho = std::sqrt(3.0 * std::exp(-3.0) / (msg::kPi * f_r));
   double s = 0.0;
   UGV_ASSERT_TRUE(ptem::solve_sigma2(rho, f_r, s) == ptem::SolveStatus::Ok);
-  UGV_EXPECT_NEAR(s, std::exp(-3.0) / (0.2 * kPi), 1e-12);
+  UGV_EXPECT_NEAR(s, std::exp(-3.0) / (0.2 * msg::kPi), 1e-12);
 }
 
 UGV_TEST(Ptem, GradientMatchesCentralDifferences) {
@@ -108,7 +108,7 @@ UGV_TEST(Ptem, TwoObstaclesMergeWhereTheSumSays) {
   const double rho = 0.5;
   double s = 0.0;
   UGV_ASSERT_TRUE(ptem::solve_sigma2(rho, f_r, s) == ptem::SolveStatus::Ok);
-  const double peak = 1.0 / (2.0 * kPi * s);
+  const double peak = 1.0 / (2.0 * msg::kPi * s);
   // Two equal Gaussians at (+-a, 0): the midpoint is restricted when
   // 2 peak exp(-a^2/(2 s)) >= f_r, i.e. a^2 <= rho^2 + 2 s ln 2.
   const double a_merge = std::sqrt(rho * rho + 2.0 * s * std::log(2.0));
@@ -153,7 +153,7 @@ UGV_TEST(Ptem, TwoObstaclesMergeWhereTheSumSays) {
 UGV_TEST(Ptem, RefusesRhoWithoutSolution) {
   const double f_r = 0.05;
   const double rho_max = ptem::max_boundary_radius_m(f_r);  // 1.530 m
-  UGV_EXPECT_NEAR(rho_max, 1.0 / std::sqrt(kPi * kE * 0.05), 1e-12);
+  UGV_EXPECT_NEAR(rho_max, 1.0 / std::sqrt(msg::kPi * kE * 0.05), 1e-12);
   double s = -1.0;
   UGV_EXPECT_TRUE(ptem::solve_sigma2(rho_max * (1.0 + 1e-6), f_r, s) ==
                   ptem::SolveStatus::NoSolution);
@@ -169,7 +169,7 @@ UGV_TEST(Ptem, RefusesRhoWithoutSolution) {
   UGV_EXPECT_NEAR(m.value(Eigen::Vector2d(0, 0)), 0.0, 0.0);
   // Just inside the limit: the double root, s = 1/(2 pi e f_r).
   UGV_ASSERT_TRUE(ptem::solve_sigma2(rho_max * (1.0 - 1e-12), f_r, s) == ptem::SolveStatus::Ok);
-  UGV_EXPECT_NEAR(s, 1.0 / (2.0 * kPi * kE * f_r), 1e-4 / (2.0 * kPi * kE * f_r));
+  UGV_EXPECT_NEAR(s, 1.0 / (2.0 * msg::kPi * kE * f_r), 1e-4 / (2.0 * msg::kPi * kE * f_r));
   UGV_EXPECT_EQ(std::string_view(ptem::solve_status_name(ptem::SolveStatus::NoSolution)) ==
                     std::string_view("no_solution"),
                 true);

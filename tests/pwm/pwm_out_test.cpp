@@ -14,30 +14,33 @@ namespace {
 constexpr double kWmax = 12.5;  // the default ω_max; the knee is at 0.125 rad/s
 
 struct Recorder final : pwm::PwmSink {
-  void set_duty(const pwm::PwmDuty& d) override {
+  void set_duty(const msg::PwmDuty& d) override {
     last = d;
     ++calls;
   }
-  pwm::PwmDuty last{};
+  msg::PwmDuty last{};
   int calls = 0;
 };
 
 struct Rig {
-  controller::WheelCommand w{};
+  msg::WheelCommand w{};
+  rt::Out<msg::WheelCommand> wheels;
   Recorder sink;
   PwmOut out;
   uint32_t tick = 0;
   Rig() {
-    out.connect(&w, &sink);
+    out.wheels.bind(wheels);
+    out.set_sink(&sink);
     w.enable = true;
   }
   void step(double left, double right) {
     w.left_radps = left;
     w.right_radps = right;
+    wheels.write(tick, w);
     out.release(rt::Release{tick, 20, 0});
     tick += 20;
   }
-  double d(pwm::Channel c) const { return out.duty().duty[c]; }
+  double d(msg::PwmChannel c) const { return out.duty().duty[c]; }
 };
 
 }  // namespace
@@ -67,30 +70,30 @@ UGV_TEST(PwmOut, ForwardAndBackChannelsPerSide) {
   Rig r;
   r.step(6.25, -12.5);
   UGV_EXPECT_TRUE(r.out.state() == PwmOutState::Driving);  // arm
-  UGV_EXPECT_NEAR(r.d(pwm::kLeftForward), 0.3 + 0.7 * (6.25 - 0.125) / 12.375, 1e-12);
-  UGV_EXPECT_NEAR(r.d(pwm::kLeftBack), 0.0, 0.0);
-  UGV_EXPECT_NEAR(r.d(pwm::kRightForward), 0.0, 0.0);
-  UGV_EXPECT_NEAR(r.d(pwm::kRightBack), 1.0, 1e-12);
+  UGV_EXPECT_NEAR(r.d(msg::kLeftForward), 0.3 + 0.7 * (6.25 - 0.125) / 12.375, 1e-12);
+  UGV_EXPECT_NEAR(r.d(msg::kLeftBack), 0.0, 0.0);
+  UGV_EXPECT_NEAR(r.d(msg::kRightForward), 0.0, 0.0);
+  UGV_EXPECT_NEAR(r.d(msg::kRightBack), 1.0, 1e-12);
   UGV_EXPECT_EQ(r.sink.calls, 1);
-  UGV_EXPECT_NEAR(r.sink.last.duty[pwm::kRightBack], 1.0, 1e-12);
+  UGV_EXPECT_NEAR(r.sink.last.duty[msg::kRightBack], 1.0, 1e-12);
   r.step(0.0, 0.0);
-  for (int c = 0; c < pwm::kChannels; ++c) UGV_EXPECT_NEAR(r.out.duty().duty[c], 0.0, 0.0);
+  for (int c = 0; c < msg::kPwmChannels; ++c) UGV_EXPECT_NEAR(r.out.duty().duty[c], 0.0, 0.0);
 }
 
 UGV_TEST(PwmOut, AReversalPassesThroughOneReleaseWithBothChannelsOff) {
   Rig r;
   r.step(5.0, 5.0);
-  UGV_EXPECT_TRUE(r.d(pwm::kLeftForward) > 0.0);
+  UGV_EXPECT_TRUE(r.d(msg::kLeftForward) > 0.0);
   r.step(-5.0, 5.0);  // left reverses: dead time on the left only
-  UGV_EXPECT_NEAR(r.d(pwm::kLeftForward), 0.0, 0.0);
-  UGV_EXPECT_NEAR(r.d(pwm::kLeftBack), 0.0, 0.0);
-  UGV_EXPECT_TRUE(r.d(pwm::kRightForward) > 0.0);
+  UGV_EXPECT_NEAR(r.d(msg::kLeftForward), 0.0, 0.0);
+  UGV_EXPECT_NEAR(r.d(msg::kLeftBack), 0.0, 0.0);
+  UGV_EXPECT_TRUE(r.d(msg::kRightForward) > 0.0);
   r.step(-5.0, 5.0);
-  UGV_EXPECT_NEAR(r.d(pwm::kLeftBack), pwm::duty_from_omega(5.0, kWmax), 1e-12);
+  UGV_EXPECT_NEAR(r.d(msg::kLeftBack), pwm::duty_from_omega(5.0, kWmax), 1e-12);
   UGV_EXPECT_EQ(r.out.reversals(), 1u);
   r.step(-5.0, std::numeric_limits<double>::infinity());
-  UGV_EXPECT_NEAR(r.d(pwm::kRightForward), 0.0, 0.0);
-  UGV_EXPECT_NEAR(r.d(pwm::kRightBack), 0.0, 0.0);
+  UGV_EXPECT_NEAR(r.d(msg::kRightForward), 0.0, 0.0);
+  UGV_EXPECT_NEAR(r.d(msg::kRightBack), 0.0, 0.0);
   UGV_EXPECT_EQ(r.out.invalid_inputs(), 1u);
 }
 
@@ -100,12 +103,12 @@ UGV_TEST(PwmOut, DisabledCommandSwitchesEverythingOff) {
   r.w.enable = false;
   r.step(5.0, -5.0);
   UGV_EXPECT_TRUE(r.out.state() == PwmOutState::Off);  // disarm
-  for (int c = 0; c < pwm::kChannels; ++c) UGV_EXPECT_NEAR(r.out.duty().duty[c], 0.0, 0.0);
+  for (int c = 0; c < msg::kPwmChannels; ++c) UGV_EXPECT_NEAR(r.out.duty().duty[c], 0.0, 0.0);
   // Off forgets the directions: the next command needs no dead time.
   r.w.enable = true;
   r.step(-5.0, 5.0);
-  UGV_EXPECT_TRUE(r.d(pwm::kLeftBack) > 0.0);
-  UGV_EXPECT_TRUE(r.d(pwm::kRightForward) > 0.0);
+  UGV_EXPECT_TRUE(r.d(msg::kLeftBack) > 0.0);
+  UGV_EXPECT_TRUE(r.d(msg::kRightForward) > 0.0);
   PwmOut lone;  // no command connected at all
   lone.step();
   UGV_EXPECT_TRUE(lone.state() == PwmOutState::Off);

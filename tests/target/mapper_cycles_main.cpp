@@ -18,9 +18,11 @@
 #include "machines/mapper/tracks.hpp"
 #include "machines/pose_history/pose_history.hpp"
 #include "machines/ptem/ptem.hpp"
+#include "msg/units.hpp"
 
 namespace mps2 = ugv::boards::mps2;
 namespace mapper = ugv::mapper;
+namespace msg = ugv::msg;
 namespace ph = ugv::pose_history;
 
 namespace {
@@ -91,12 +93,12 @@ double noise_m() {
   return (a + b - 1.0) * 0.015;
 }
 
-void make_scan(mapper::Scan& s, uint32_t start_us) {
+void make_scan(msg::Scan& s, uint32_t start_us) {
   s.start_us = start_us;
-  s.first_step = mapper::kFirstMeasurableStep;
-  s.last_step = mapper::kLastMeasurableStep;
+  s.first_step = msg::kFirstMeasurableStep;
+  s.last_step = msg::kLastMeasurableStep;
   s.cluster_count = 1;
-  s.count = mapper::kMaxReturns;
+  s.count = msg::kMaxReturns;
   for (uint16_t i = 0; i < s.count; ++i) {
     const double step = s.first_step + i;
     double x, y, h;
@@ -140,7 +142,7 @@ struct Stage {
 };
 
 ph::PoseHistoryBuffer<64> g_history;
-mapper::Scan g_scan;
+msg::Scan g_scan;
 mapper::ScanPoints g_points;
 mapper::Observation g_obs[24];
 mapper::TrackTable g_tracks;
@@ -172,11 +174,11 @@ int main() {
     for (; pose_us <= start_us + 110000u; pose_us += 10000u) {
       double x, y, h;
       vehicle_at(pose_us * 1e-6, x, y, h);
-      ph::Pose p;
+      ph::PoseRecord p;
       p.t_us = pose_us;
       p.x_m = static_cast<float>(x);
       p.y_m = static_cast<float>(y);
-      p.heading_rad = static_cast<float>(ph::wrap_angle_rad(h));
+      p.heading_rad = static_cast<float>(msg::wrap_pi(h));
       p.speed_mps = static_cast<float>(kSpeed);
       g_history.push(p);
     }

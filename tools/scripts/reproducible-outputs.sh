@@ -27,7 +27,7 @@ for k in ("sim_speed", "wall_s"):
 json.dump(d, open(p, "w"), indent=1, sort_keys=True)
 PY
   fi
-  sed -i -E 's/[0-9.]+x real time|speed [0-9.]+x|[0-9.]+ s wall/<wall>/g' "$out/$name.stdout"
+  sed -i -E -e 's/[0-9.]+x real time|speed [0-9.]+x|[0-9.]+ s wall/<wall>/g' -e "s|$out/|OUT/|g" "$out/$name.stdout"
 }
 run thesis-waypoints thesis-waypoints
 run thesis-obstacle-1 thesis-obstacle-1

@@ -21,15 +21,15 @@ char g_report[400];  // one status line
 
 volatile uint16_t g_encoder_left = 0;
 volatile uint16_t g_encoder_right = 0;
-ugv::pwm::PwmDuty g_duty{};
+msg::PwmDuty g_duty{};
 
 // The counters are the board's own: always fresh.
-bool read_encoders(void*, ugv::dead_reckoning::EncoderCounts& c) {
+bool read_encoders(void*, msg::EncoderCounts& c) {
   c.left = g_encoder_left;
   c.right = g_encoder_right;
   return true;
 }
-void write_pwm(void*, const ugv::pwm::PwmDuty& duty) { g_duty = duty; }
+void write_pwm(void*, const msg::PwmDuty& duty) { g_duty = duty; }
 
 // The Config (1.5 KiB) lives on the stack while the node starts only.
 __attribute__((noinline)) void start_node(uint32_t first) {

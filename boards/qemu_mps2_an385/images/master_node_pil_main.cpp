@@ -16,15 +16,15 @@ namespace master = ugv::nodes::master;
 namespace {
 char g_status[160];  // the status line leaves in pieces of this size
 
-ugv::dead_reckoning::EncoderCounts g_encoders{};
-ugv::pwm::PwmDuty g_duty{};
+msg::EncoderCounts g_encoders{};
+msg::PwmDuty g_duty{};
 bool g_duty_written = false;
 
-bool read_encoders(void*, ugv::dead_reckoning::EncoderCounts& counts) {
+bool read_encoders(void*, msg::EncoderCounts& counts) {
   counts = g_encoders;  // the host sends them every tick: always fresh
   return true;
 }
-void write_pwm(void*, const ugv::pwm::PwmDuty& duty) {
+void write_pwm(void*, const msg::PwmDuty& duty) {
   g_duty = duty;
   g_duty_written = true;
 }
@@ -40,7 +40,7 @@ void send_tracks() {
 }
 
 void send_probe() {
-  const ugv::dead_reckoning::Pose& est = master::dead_reckoning().pose();
+  const msg::Pose& est = master::dead_reckoning().pose();
   pil::Writer w(pil::ToHost::Probe);
   w.f64(est.x_m).f64(est.y_m).f64(est.heading_rad);
   w.f64(master::virtual_target().position().x()).f64(master::virtual_target().position().y());

@@ -1,5 +1,5 @@
 #pragma once
-// One laser scan as the mapper takes it: what the CAN receiver assembles from
+// One laser scan as the mapper takes it (the message of the laser): what the CAN receiver assembles from
 // the scan frames (DESIGN.md §8), already on the master's clock.
 //
 // Geometry of the Hokuyo URG-04LX (DESIGN.md §4): 1024 steps per revolution, the
@@ -17,7 +17,9 @@
 // RAM: 1376 bytes (682 ranges as uint16 millimetres, the sensor's own unit).
 #include <cstdint>
 
-namespace ugv::mapper {
+#include "msg/units.hpp"
+
+namespace ugv::msg {
 
 inline constexpr uint16_t kStepsPerRevolution = 1024;
 inline constexpr uint16_t kFrontStep = 384;
@@ -60,7 +62,7 @@ constexpr double return_step(const Scan& s, uint16_t i) {
 
 // Bearing of a step in the body frame (positive to the right), radians.
 constexpr double step_bearing_rad(double step) {
-  return -(step - kFrontStep) * (2.0 * 3.14159265358979323846 / kStepsPerRevolution);
+  return -(step - kFrontStep) * (kTwoPi / kStepsPerRevolution);
 }
 
 // Offset of a step's measurement from start_us, microseconds (97.65625 us a step).
@@ -74,4 +76,4 @@ constexpr uint32_t return_time_us(const Scan& s, uint16_t i) {
   return s.start_us + static_cast<uint32_t>(step_time_offset_us(return_step(s, i)) + 0.5);
 }
 
-}  // namespace ugv::mapper
+}  // namespace ugv::msg
