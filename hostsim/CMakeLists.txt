@@ -1,4 +1,4 @@
-# The simulated world the nodes run against (DESIGN.md §9). Host only: these
+# The simulated world the nodes run against (docs/design.md §9). Host only: these
 # components use the full C++ library and throw on bad input.
 #   world/     RNG streams, geometry and ray casting, tank kinematics, the world's state history
 #   sensors/   UART pacing and the byte streams of the LRF (SCIP 2.0), compass and GPS (NMEA)

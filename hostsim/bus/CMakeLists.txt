@@ -1,4 +1,4 @@
-# The simulated CAN bus (DESIGN.md §8, §9).
+# The simulated CAN bus (docs/design.md §8, §9).
 ugv_component(ugv_hostsim_bus
   SOURCES can_bus.cpp candump.cpp frame_bits.cpp
   DEPENDS ugv_can

@@ -43,7 +43,7 @@ struct PrefedObstacle {
   double x_m;
   double y_m;
   double radius_m;
-  std::optional<double> sigma_m;  // absent: the master derives σ from the radius (DESIGN.md §6)
+  std::optional<double> sigma_m;  // absent: the master derives σ from the radius (docs/design.md §6)
 };
 
 struct Ptem {

@@ -5,7 +5,7 @@
 // and step s (0..768, 1024 per turn) is measured at its own instant,
 // start + s · 100 ms / 1024, from the vehicle's pose at that instant; only
 // steps 44..725 see out of the housing. Front is step 384; a step's bearing in
-// the body frame is α = −(s − 384) · 2π/1024 (positive to the right, DESIGN.md
+// the body frame is α = −(s − 384) · 2π/1024 (positive to the right, docs/design.md
 // §4), so an obstacle on the right appears at steps below 384.
 //
 // A range is the exact ray cast plus Gaussian noise (σ 10 mm), rounded to the

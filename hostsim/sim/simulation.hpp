@@ -1,5 +1,5 @@
 #pragma once
-// The closed loop (DESIGN.md §9): the scenario's world and sensors, the three
+// The closed loop (docs/design.md §9): the scenario's world and sensors, the three
 // nodes — compass, gps_lrf and master, the same code as on the vehicle — and the
 // CAN bus among them, advanced together one 1 ms base tick at a time.
 //

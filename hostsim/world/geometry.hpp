@@ -1,5 +1,5 @@
 #pragma once
-// Plane geometry in the navigation frame (DESIGN.md §4): X north, Y east,
+// Plane geometry in the navigation frame (docs/design.md §4): X north, Y east,
 // heading θ clockwise from X. Obstacles are cylinders (circles) and walls
 // (segments); rays are cast exactly against them, and the vehicle's footprint
 // is an oriented rectangle checked against both.

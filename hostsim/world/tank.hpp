@@ -6,7 +6,7 @@
 //     ω ──r·(1 − slip)──> track ground speed v_left, v_right
 //     Ẋ = v cos θ, Ẏ = v sin θ, θ̇ = (v_left − v_right) / b_eff,  v = (v_left + v_right) / 2
 //
-// Signs as DESIGN.md §4: θ clockwise from north, left track faster turns right
+// Signs as docs/design.md §4: θ clockwise from north, left track faster turns right
 // (θ increases). The thesis's eq. 6.3 has the opposite sign.
 //
 // Integration per step h (the 1 ms base tick): the lag is solved exactly

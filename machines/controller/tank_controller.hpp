@@ -4,7 +4,7 @@
 // slot, before the PWM output that reads wheels() in the same release.
 //
 //   heading loop: e = wrap(θ_cmd − θ) ∈ (−π, π], turn rate θ̇ = k_θ·e, limited;
-//                 with θ clockwise (DESIGN.md §4) θ̇ = (v_left − v_right)/b, so a
+//                 with θ clockwise (docs/design.md §4) θ̇ = (v_left − v_right)/b, so a
 //                 heading to the right (e > 0) makes the left track faster;
 //   speed loop:   v = v_ref + k_v·(v_ref − v_measured), where the reference is the
 //                 commanded speed times max(0, cos e): a vehicle pointing the wrong

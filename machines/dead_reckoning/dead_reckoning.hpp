@@ -1,7 +1,7 @@
 #pragma once
 // DeadReckoning: polled at the dead-reckoning rate (100 Hz by default, every 10
 // base ticks). Quadrature counts of both tracks and the compass give the pose in
-// the navigation frame NF (DESIGN.md §4: X true north, Y east, heading θ from X
+// the navigation frame NF (docs/design.md §4: X true north, Y east, heading θ from X
 // towards Y, clockwise seen from above) at every release, with its time stamp.
 //
 //   ┌───────────────────┐ first_compass (a fresh sample)  ┌──────────────┐

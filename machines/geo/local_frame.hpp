@@ -1,5 +1,5 @@
 #pragma once
-// The local navigation frame NF of DESIGN.md §4 from GPS positions: origin at the
+// The local navigation frame NF of docs/design.md §4 from GPS positions: origin at the
 // first good fix, X = true north, Y = east (Z down), in metres on the ground.
 //
 // A position is projected to UTM in the origin's zone and hemisphere (kept even

@@ -1,5 +1,5 @@
 #pragma once
-// Follower: the target follower of DESIGN.md §7 — commanded heading and speed from
+// Follower: the target follower of docs/design.md §7 — commanded heading and speed from
 // the pose, the virtual target (VT) and the threat field (the map). The thesis
 // used Zengin's rule-based gradient search, which is not published in full; this
 // rule base is ours. In order of priority:

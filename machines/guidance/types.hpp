@@ -1,7 +1,7 @@
 #pragma once
 // What the guidance machines exchange, and the few functions they share.
 //
-// Frames and signs (DESIGN.md §4): NF X = true north, Y = east; heading θ is
+// Frames and signs (docs/design.md §4): NF X = true north, Y = east; heading θ is
 // measured from X towards Y (clockwise seen from above); the bearing from a to b
 // is atan2(b.Y − a.Y, b.X − a.X). Every time stamp is a base tick of the master
 // node's clock (1 kHz by default); stamps taken on other nodes are converted to

@@ -1,8 +1,8 @@
 #pragma once
 // One laser scan as the mapper takes it: what the CAN receiver assembles from
-// the scan frames (DESIGN.md §8), already on the master's clock.
+// the scan frames (docs/design.md §8), already on the master's clock.
 //
-// Geometry of the Hokuyo URG-04LX (DESIGN.md §4): 1024 steps per revolution, the
+// Geometry of the Hokuyo URG-04LX (docs/design.md §4): 1024 steps per revolution, the
 // front is step 384, steps 44..725 are measurable; the sensor counts angles
 // counter-clockwise, ours are positive to the right, so the bearing of step s is
 // alpha(s) = -(s - 384) * 2 pi / 1024 (step 44 is +119.5 deg, to the right).

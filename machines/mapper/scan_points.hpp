@@ -9,7 +9,7 @@
 //   R(theta) = [[cos theta, -sin theta], [sin theta, cos theta]]
 //
 // so with m = 0: X = Xv + r cos(theta + alpha), Y = Yv + r sin(theta + alpha)
-// (DESIGN.md §4). The thesis prints the transpose of R (its eq. 5.3-5.4), which
+// (docs/design.md §4). The thesis prints the transpose of R (its eq. 5.3-5.4), which
 // agrees only at theta = 0.
 //
 // Each return gets the pose of its own exact time (interpolated in the pose

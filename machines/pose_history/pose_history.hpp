@@ -1,6 +1,6 @@
 #pragma once
 // PoseHistory: the master's memory of where the vehicle was, so that a laser
-// return taken at time t is placed with the pose of time t (DESIGN.md §5), not
+// return taken at time t is placed with the pose of time t (docs/design.md §5), not
 // with whatever pose is newest when the scan has crossed the bus.
 //
 // A fixed ring of timestamped poses, appended in time order at the dead-reckoning
@@ -31,7 +31,7 @@ inline double wrap_angle_rad(double a) {
   return a;
 }
 
-// One dead-reckoned pose in the navigation frame (DESIGN.md §4: X north, Y east,
+// One dead-reckoned pose in the navigation frame (docs/design.md §4: X north, Y east,
 // heading from X towards Y, i.e. clockwise seen from above).
 struct Pose {
   uint32_t t_us = 0;        // master clock

@@ -1,5 +1,5 @@
 #pragma once
-// PTEM: the probabilistic threat exposure map of DESIGN.md §6 (thesis eq. 5.5,
+// PTEM: the probabilistic threat exposure map of docs/design.md §6 (thesis eq. 5.5,
 // isotropic), the field guidance descends:
 //
 //   f(r) = sum_i 1/(2 pi s_i) * exp(-|r - mu_i|^2 / (2 s_i)),   s_i = sigma_i^2

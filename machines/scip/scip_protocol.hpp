@@ -62,7 +62,7 @@ inline constexpr uint32_t kTimestampMask = 0xFFFFFF;  // the sensor's 24-bit ms 
 // One step: 2π/1024 rad (0.3516°).
 inline constexpr float kStepAngle_rad = static_cast<float>(2.0 * 3.14159265358979323846 / kStepsPerRevolution);
 
-// Bearing of a step in the body frame (DESIGN.md §4: positive to the right).
+// Bearing of a step in the body frame (docs/design.md §4: positive to the right).
 // The sensor counts steps counter-clockwise seen from above, so steps above the
 // front step look left and get a negative bearing.
 constexpr float bearing_rad(uint16_t step) {

@@ -16,7 +16,7 @@
 // a position never inherits an older fix's. gps_status, carrying the same fix_seq
 // as gps_time, completes the fix.
 //
-// NF (DESIGN.md §4) has its origin at the first good fix: until then no fix can
+// NF (docs/design.md §4) has its origin at the first good fix: until then no fix can
 // be converted (they are counted, and dead reckoning runs alone). A fix whose
 // sample time cannot be put on the master's clock (no heartbeat of the gps_lrf
 // node yet) is dropped and counted.

@@ -1,5 +1,5 @@
 #pragma once
-// The master node (DESIGN.md §1, §4–§7): from the CAN frames of the sensor nodes
+// The master node (docs/design.md §1, §4–§7): from the CAN frames of the sensor nodes
 // and the tracks' encoder counts to the four PWM duties of the H-bridges.
 //
 //   slot            period phase   machines (in order)

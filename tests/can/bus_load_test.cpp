@@ -1,4 +1,4 @@
-// Bus load of the 500 kbit/s vehicle bus (DESIGN.md §8), counted with the real bit
+// Bus load of the 500 kbit/s vehicle bus (docs/design.md §8), counted with the real bit
 // length of every frame as packed: one second of traffic is built frame by frame —
 // ten full 682-step scans of a room through ScanSender, twenty GPS fixes, fifty
 // compass headings, the heartbeats — and each frame's bus_bits() (stuff bits and the

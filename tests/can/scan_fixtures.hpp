@@ -1,6 +1,6 @@
 #pragma once
 // Laser scans for the CAN tests: a room seen by an URG-04LX, computed by ray casting
-// (the geometry of DESIGN.md §4), with deterministic noise and the sensor's error
+// (the geometry of docs/design.md §4), with deterministic noise and the sensor's error
 // codes where a beam has no echo.
 #include <cmath>
 #include <cstdint>

@@ -82,7 +82,7 @@ UGV_TEST(ControllerTank, AHeadingToTheRightMakesTheLeftTrackFaster) {
   UGV_EXPECT_NEAR(l, (v + 0.135) / 0.04, 1e-9);
   UGV_EXPECT_NEAR(r, (v - 0.135) / 0.04, 1e-9);
   UGV_EXPECT_TRUE(l > r);
-  // θ̇ = r(ω_l − ω_r)/b with the DESIGN.md sign: clockwise, towards the command.
+  // θ̇ = r(ω_l − ω_r)/b with the sign of docs/design.md §4: clockwise, towards the command.
   UGV_EXPECT_NEAR(0.04 * (l - r) / 0.45, 0.6, 1e-9);
   c.compute(-0.3, 0.2, 0.0, v, l, r);
   UGV_EXPECT_NEAR(l, (v - 0.135) / 0.04, 1e-9);

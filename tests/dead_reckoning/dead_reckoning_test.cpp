@@ -1,6 +1,6 @@
 // Dead reckoning by known geometry: straight drives, turns, a quarter circle,
 // counter wrap, compass freshness, late samples. Expected values are worked out
-// by hand from the kinematics of DESIGN.md §4 (θ clockwise from north,
+// by hand from the kinematics of docs/design.md §4 (θ clockwise from north,
 // θ̇ = (v_left − v_right)/b_eff), never taken from the code.
 #include <cmath>
 

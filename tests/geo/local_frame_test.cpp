@@ -65,7 +65,8 @@ TEST(LocalFrame, DueNorthIsXOnlyButNotGridNorth) {
   ASSERT_EQ(f.to_nf(lat, lon, p), GeoStatus::Ok);
   EXPECT_NEAR(p.x(), 0.0, 1e-3);
   EXPECT_NEAR(p.y(), 100.0, 1e-3);
-  // DESIGN.md §4's figure: 10 m of true north moves ~0.19 m across the grid at γ ≈ 1.1°.
+  // The starting design's figure (docs/design.md §14, item 7): 10 m of true north
+  // moves ~0.19 m across the grid at γ ≈ 1.1°.
   EXPECT_NEAR(10.0 * std::sin(1.1 * kPi / 180), 0.19, 0.005);
 }
 

@@ -1,7 +1,7 @@
 // Guidance and control in a closed loop: waypoints → virtual target → follower
 // (nav slot, 10 Hz) → tank controller → PWM (control slot, 50 Hz) → a small
 // tank: the PWM duties back to track speeds through the thesis table (Table 6.1,
-// forward minus back), a first-order motor lag, and the kinematics of DESIGN.md
+// forward minus back), a first-order motor lag, and the kinematics of docs/design.md
 // §4 (θ̇ = (v_left − v_right)/b, Ẋ = v cos θ, Ẏ = v sin θ), integrated at the 1 kHz
 // base tick. Dead reckoning is perfect (the pose is the tank's, at 100 Hz), the
 // laser "arrives" at 10 Hz; slots cross through RateTransition as on the node.

@@ -1,7 +1,7 @@
 #pragma once
 // Analytic threat fields for the guidance tests: a sum of isotropic Gaussians
 // f(r) = Σ 1/(2πσᵢ²)·exp(−|r − μᵢ|²/(2σᵢ²)) with a restricted level f_r
-// (DESIGN.md §6), written here from the formula, independent of the PTEM.
+// (docs/design.md §6), written here from the formula, independent of the PTEM.
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>

@@ -1,5 +1,5 @@
 // The simulated URG-04LX: SCIP 2.0 replies decoded independently, ray casting
-// against known geometry (DESIGN.md §4 bearings), each step at its own time,
+// against known geometry (docs/design.md §4 bearings), each step at its own time,
 // noise, range limits, pacing and skipped scans, faults.
 #include <gtest/gtest.h>
 

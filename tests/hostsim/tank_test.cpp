@@ -1,4 +1,4 @@
-// Tank kinematics (DESIGN.md §4 signs), the thesis's PWM lookup, the drift it
+// Tank kinematics (docs/design.md §4 signs), the thesis's PWM lookup, the drift it
 // measured, encoders and the motor lag.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Scan -> NF points. Hand cases fix the signs (DESIGN.md §4); a sweep over
+// Scan -> NF points. Hand cases fix the signs (docs/design.md §4); a sweep over
 // headings, positions, speeds, mounts and all 682 bearings checks every mapped
 // point to 1 mm against ranges synthesized by ray-circle intersection; a turn
 // in place shows what per-return poses buy over one pose per scan, the
@@ -275,7 +275,7 @@ TEST(ScanPoints, PerReturnPosesRemoveTheSmearOfATurnInPlace) {
 TEST(ScanPoints, IncrementalRotationMatchesDirectEvaluation) {
   // Turning at 90 deg/s through the +-180 deg seam while driving, LRF mounted
   // off-centre: every return against PoseHistory::at() and the formula of
-  // DESIGN.md §4 evaluated directly (the at() time is rounded to 1 us: < 3 um).
+  // docs/design.md §4 evaluated directly (the at() time is rounded to 1 us: < 3 um).
   const double omega = 90 * kDeg;
   const Trajectory traj = [&](double t) {
     const double th = 177 * kDeg + omega * (t - 5.0);

@@ -1,5 +1,5 @@
 // The protocol constants and helpers, checked against values worked out by
-// hand from the SCIP 2.0 specification (C-42-03320B) and DESIGN.md §4.
+// hand from the SCIP 2.0 specification (C-42-03320B) and docs/design.md §4.
 #include "machines/scip/scip_protocol.hpp"
 
 #include <gtest/gtest.h>
