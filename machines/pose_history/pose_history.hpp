@@ -1,6 +1,6 @@
 #pragma once
 // PoseHistory: the master's memory of where the vehicle was, so that a laser
-// return taken at time t is placed with the pose of time t (DESIGN.md §5), not
+// return taken at time t is placed with the pose of time t (docs/design.md §5), not
 // with whatever pose is newest when the scan has crossed the bus.
 //
 // A fixed ring of timestamped poses, appended in time order at the dead-reckoning
