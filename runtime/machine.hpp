@@ -16,9 +16,32 @@
 //   static constexpr const char* kName;             type name (reports, logs)
 //   static constexpr const char* kStateNames[];     one per State, in order
 //   static constexpr ... kTable[];                  Rule<> or Edge<> entries
+//   (optional) static constexpr ... kStateActions[];     StateActions<> entries
 //   (optional) static constexpr bool kTestOnly = true;   excluded from the coverage gate
 // and, in exactly one .cpp of its component, UGV_REGISTER_MACHINE(Type) so that the
 // machine is known to the coverage report even if nothing ever constructs it.
+//
+// Entry and exit actions. kStateActions lists the states that have any, at most
+// once each, in any order: {state, on_entry, on_exit}, either may be null. They
+// run only as part of a declared transition that fires, in this order:
+//
+//   exit(from) → then → (the state becomes `to`, the edge is counted) → entry(to)
+//
+// so exit sees the state it leaves and entry the state it enters, and an action
+// of the transition (a Rule's `then`, or what an event machine does before
+// go()) runs between the two: it may set up what the entry action reads. A
+// transition from a state to itself is a transition like any other: exit and
+// entry run. A refused transition (undeclared, or a second one in the same
+// evaluation) runs neither; the initial state is not entered at construction
+// (the constructor sets up what its entry action would). The actions change no
+// state themselves (a go() inside one is refused as a second transition in the
+// evaluation), so they create and hide no edge: coverage counts the declared
+// transitions exactly as without them. A machine without kStateActions compiles
+// to the same code as if the mechanism did not exist.
+//
+// PolledMachine also calls D::after_rules() after its rules at every release
+// (work done in every state, for the state the rules have left the machine in:
+// an output computed from the state entered in the same release).
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -61,6 +84,14 @@ struct Rule {
   const char* name;
   bool (D::*when)();
   void (D::*then)();
+};
+
+// What a machine does on entering and on leaving a state (see the header).
+template <class D, class S>
+struct StateActions {
+  S state;
+  void (D::*on_entry)();
+  void (D::*on_exit)();
 };
 
 struct EdgeInfo {
@@ -122,6 +153,9 @@ class MachineBase {
   // if the edge does not leave the current state or a second edge fires in the
   // same evaluation (one transition per evaluation).
   bool fire(uint8_t edge_index, uint8_t from, uint8_t to);
+  // Whether fire() would take an edge from `from` now (the same test, asked first
+  // so that a refused transition runs no exit action).
+  bool may_fire(uint8_t from) const { return from == state_ && evaluation_edge_ == kNoEdge; }
 
   void begin_release(const Release& r) {
     release_ = r;
@@ -197,6 +231,20 @@ constexpr bool edges_valid(const Table& table, const char* const (&)[NStates]) {
   return count_of(table) <= kMaxEdges;
 }
 
+template <class Table, size_t NStates>
+constexpr bool state_actions_valid(const Table& table, const char* const (&)[NStates]) {
+  for (size_t i = 0; i < count_of(table); ++i) {
+    if (static_cast<size_t>(table[i].state) >= NStates) return false;
+    for (size_t j = 0; j < i; ++j) {
+      if (table[j].state == table[i].state) return false;
+    }
+  }
+  return true;
+}
+
+template <class D>
+concept HasStateActions = requires { D::kStateActions; };
+
 template <class D>
 constexpr bool test_only(...) {
   return false;
@@ -222,6 +270,10 @@ class MachineCore : public MachineBase {
     static_assert(sizeof(S) == 1, "State must be an enum class : uint8_t");
     static_assert(detail::edges_valid(D::kTable, D::kStateNames),
                   "transition table: state out of range, duplicate or missing name, or > 64 edges");
+    if constexpr (detail::HasStateActions<D>) {
+      static_assert(detail::state_actions_valid(D::kStateActions, D::kStateNames),
+                    "state actions: state out of range or listed twice");
+    }
   }
   ~MachineCore() = default;
 
@@ -230,7 +282,38 @@ class MachineCore : public MachineBase {
                 static_cast<uint8_t>(D::kTable[i].to));
   }
 
+  // The exit (entry) action of state s, if the machine declares one: unrolled
+  // from the constant table like the rules, direct calls folded to nothing but
+  // the one call when s is a constant. Only with kStateActions.
+  // (Templates, so that UGV_REGISTER_MACHINE's explicit instantiation does not
+  // make them for a machine without kStateActions; and D is complete only
+  // inside member functions, so nothing at class scope asks about them.)
+  template <class T = S>
+  void exit_action(T s) {
+    run_action<false>(static_cast<uint8_t>(s), std::make_index_sequence<detail::count_of(D::kStateActions)>{});
+  }
+  template <class T = S>
+  void entry_action(T s) {
+    run_action<true>(static_cast<uint8_t>(s), std::make_index_sequence<detail::count_of(D::kStateActions)>{});
+  }
+
  private:
+  D& self() { return static_cast<D&>(*this); }
+
+  template <bool Entry, size_t... I>
+  void run_action(uint8_t s, std::index_sequence<I...>) {
+    (void)(run_action_if<Entry, I>(s) || ...);
+  }
+  // (Plain ifs, as in PolledMachine::try_rule.)
+  template <bool Entry, size_t I>
+  bool run_action_if(uint8_t s) {
+    const StateActions<D, S>& a = D::kStateActions[I];
+    if (static_cast<uint8_t>(a.state) != s) return false;
+    void (D::*action)() = Entry ? a.on_entry : a.on_exit;
+    if (action != nullptr) (self().*action)();
+    return true;
+  }
+
   static EdgeInfo edge_info(uint8_t i) {
     return EdgeInfo{static_cast<uint8_t>(D::kTable[i].from), static_cast<uint8_t>(D::kTable[i].to),
                     D::kTable[i].name};
@@ -253,6 +336,7 @@ class PolledMachine : public MachineCore<D, S> {
     this->evaluate([this] {
       self().on_release();
       fire_first(this->state_index(), std::make_index_sequence<detail::count_of(D::kTable)>{});
+      self().after_rules();
     });
   }
 
@@ -264,6 +348,8 @@ class PolledMachine : public MachineCore<D, S> {
   ~PolledMachine() = default;
   // Runs at every release before the rules (work done in every state).
   void on_release() {}
+  // Runs at every release after the rules, in the state they left the machine in.
+  void after_rules() {}
 
  private:
   D& self() { return static_cast<D&>(*this); }
@@ -283,8 +369,11 @@ class PolledMachine : public MachineCore<D, S> {
     const Rule<D, S>& rule = D::kTable[I];
     if (static_cast<uint8_t>(rule.from) != now) return false;
     if (rule.when != nullptr && !(self().*rule.when)()) return false;
+    // Never refused: the rule leaves the current state and is the first to fire.
+    if constexpr (detail::HasStateActions<D>) this->exit_action(rule.from);
     if (rule.then != nullptr) (self().*rule.then)();
     this->fire_index(I);
+    if constexpr (detail::HasStateActions<D>) this->entry_action(rule.to);
     return true;
   }
 };
@@ -337,7 +426,18 @@ class EventMachine : public MachineCore<D, S> {
   }
   ~EventMachine() = default;
 
-  bool go(E edge) { return this->fire_index(static_cast<size_t>(edge)); }
+  bool go(E edge) {
+    if constexpr (detail::HasStateActions<D>) {
+      const Edge<S, E>& e = D::kTable[static_cast<size_t>(edge)];
+      // A refused edge (raised by fire_index) runs no action.
+      if (!this->may_fire(static_cast<uint8_t>(e.from))) return this->fire_index(static_cast<size_t>(edge));
+      this->exit_action(e.from);
+      this->fire_index(static_cast<size_t>(edge));
+      this->entry_action(e.to);
+      return true;
+    }
+    return this->fire_index(static_cast<size_t>(edge));
+  }
   // Runs at every release before the queue is drained, as an evaluation of its
   // own (timeouts and the like may fire one edge here).
   void on_release() {}

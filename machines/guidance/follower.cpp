@@ -16,20 +16,18 @@ double heading_of(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
 
 void Follower::on_release() {
   const rt::Release& r = current_release();
-  // The rule the runtime fired last release must be the one predicted then.
-  UGV_CHECK(state() == predicted_, static_cast<uint16_t>(state()), static_cast<uint16_t>(predicted_));
   sense(r);
   update_progress(r);
   // After the progress of the period that ends now has been counted.
   sensed_.stalled = stall_ticks_ >= ticks_from_s(params_.stall_time_s, params_.base_tick_s);
   sensed_.can_switch = switches_ < params_.max_side_switches;
-  bool fires = false;
   sweep_known_ = false;
-  const State next = predict_next(fires);
-  enter(state(), next, fires);
-  compute_command(next, r.tick);
-  predicted_ = next;
-  if (command_out_ != nullptr) command_out_->write(r.tick, command_);
+}
+
+void Follower::after_rules() {
+  const uint32_t tick = current_release().tick;
+  compute_command(state(), tick);
+  if (command_out_ != nullptr) command_out_->write(tick, command_);
 }
 
 void Follower::sense(const rt::Release& r) {
@@ -129,45 +127,34 @@ void Follower::update_progress(const rt::Release& r) {
   }
 }
 
-Follower::State Follower::predict_next(bool& fires) {
-  const State now = state();
-  for (const auto& rule : kTable) {
-    if (rule.from != now) continue;
-    if (rule.when != nullptr && !(this->*rule.when)()) continue;
-    fires = true;
-    return rule.to;
-  }
-  fires = false;
-  return now;
+// The committed side made no progress; try the other one.
+void Follower::switch_side() {
+  side_ = static_cast<int8_t>(-side_);
+  ++switches_;
+  ++switches_total_;
+  stall_ticks_ = 0;
 }
 
-void Follower::enter(State from, State next, bool fires) {
-  if (fires && from == State::Skirt && next == State::Skirt) {
-    // switch_side: the committed side made no progress; try the other one.
-    side_ = static_cast<int8_t>(-side_);
-    ++switches_;
-    ++switches_total_;
-    stall_ticks_ = 0;
-  }
-  if (next == State::Trapped && from != State::Trapped) {
-    ++traps_;
-    trapped_key_ = plan_key();
-  }
-  if (next == State::Pursue || next == State::Stopped || next == State::Trapped) side_ = 0;
-  if (next == State::Skirt && side_ == 0) {
-    // The side whose sweep turns less from the VT bearing (at the skirting level,
-    // else out of the restricted area); on an exact tie, or with no way open on
-    // either side, the right-hand pass, so the choice is deterministic.
-    int open_right = -1, open_left = -1;
-    const int right = sweep_steps(1, open_right);
-    const int left = sweep_steps(-1, open_left);
-    const int r = right >= 0 ? right : open_right;
-    const int l = left >= 0 ? left : open_left;
-    side_ = 1;
-    if (l >= 0 && (r < 0 || l < r)) side_ = -1;
-    sweep_steps_ = side_ > 0 ? r : l;
-    sweep_known_ = true;
-  }
+void Follower::count_trap() {
+  ++traps_;
+  trapped_key_ = plan_key();
+  side_ = 0;
+}
+
+void Follower::choose_side() {
+  if (side_ != 0) return;  // kept from skirting before (Escape, Hold), or just switched
+  // The side whose sweep turns less from the VT bearing (at the skirting level,
+  // else out of the restricted area); on an exact tie, or with no way open on
+  // either side, the right-hand pass, so the choice is deterministic.
+  int open_right = -1, open_left = -1;
+  const int right = sweep_steps(1, open_right);
+  const int left = sweep_steps(-1, open_left);
+  const int r = right >= 0 ? right : open_right;
+  const int l = left >= 0 ? left : open_left;
+  side_ = 1;
+  if (l >= 0 && (r < 0 || l < r)) side_ = -1;
+  sweep_steps_ = side_ > 0 ? r : l;
+  sweep_known_ = true;
 }
 
 double Follower::cruise_factor() const {
@@ -181,7 +168,7 @@ double Follower::cruise_factor() const {
   return proximity * (p.min_speed_fraction + (1.0 - p.min_speed_fraction) * exposure);
 }
 
-void Follower::compute_command(State next, uint32_t tick) {
+void Follower::compute_command(State now, uint32_t tick) {
   GuidanceCommand c{};
   c.stamp_tick = tick;
   c.stop = sensed_.stop;
@@ -191,7 +178,7 @@ void Follower::compute_command(State next, uint32_t tick) {
   c.heading_rad = sensed_.pose_ok ? wrap_pi(sensed_.heading_rad) : command_.heading_rad;
   c.speed_mps = 0.0;
   const bool at_vt = sensed_.vt_distance_m < params_.vt_proximity_m;
-  switch (next) {
+  switch (now) {
     case State::Pursue:
       if (!at_vt) {
         c.heading_rad = wrap_pi(sensed_.vt_bearing_rad);

@@ -55,11 +55,13 @@
 //    Skirt, Escape ── lost_skirting, lost_escaping (no fresh pose / no VT) ──▶ Hold
 //    Stopped ── restart (the stop flag cleared: a fresh mission) ──▶ Hold
 //
-// The command of a release is computed for the state the rules will move to in
-// that same release: on_release() senses, finds the rule that will fire (the
-// rules only read what was sensed), does that rule's bookkeeping and computes
-// the output; the runtime then fires the same rule. So a raised stop flag or a
-// lost pose gives speed 0 in the very release that sees it.
+// The command of a release is computed for the state the rules move to in that
+// same release: on_release() senses, the rules fire (they only read what was
+// sensed), switch_side's action and the entry actions do the bookkeeping of the
+// state entered (kStateActions: the side is chosen on entering Skirt and
+// forgotten on entering Pursue, Trapped or Stopped; entering Trapped counts a
+// trap), and after_rules() computes the output in the state entered. So a
+// raised stop flag or a lost pose gives speed 0 in the very release that sees it.
 //
 // Safety: the follower zeroes its own speed on the stop flag and on a stale pose
 // because it cannot guide without them, but the guarantee that the vehicle stops
@@ -111,6 +113,7 @@ class Follower final : public rt::PolledMachine<Follower, FollowerState> {
   static constexpr const char* kName = "guidance.follower";
   static constexpr const char* kStateNames[] = {"Hold", "Pursue", "Skirt", "Escape", "Trapped", "Stopped"};
   static const rt::Rule<Follower, State> kTable[20];
+  static const rt::StateActions<Follower, State> kStateActions[4];
   static constexpr uint8_t kMaxCourseSamples = 16;
   static constexpr uint8_t kMaxCandidates = 32;
   static constexpr uint8_t kCandidateSamples = 3;  // along each candidate heading
@@ -142,6 +145,7 @@ class Follower final : public rt::PolledMachine<Follower, FollowerState> {
   double clearance_m() const { return sensed_.clearance_m; }
 
   void on_release();
+  void after_rules();
 
  private:
   struct Sensed {
@@ -187,12 +191,15 @@ class Follower final : public rt::PolledMachine<Follower, FollowerState> {
   bool outside() { return !sensed_.inside; }
   bool plan_changed() { return sensed_.plan_changed; }
   bool stop_cleared() { return !sensed_.stop; }
+  // Rule and entry actions.
+  void switch_side();
+  void choose_side();
+  void forget_side() { side_ = 0; }
+  void count_trap();
 
   void sense(const rt::Release& r);
   void update_progress(const rt::Release& r);
-  State predict_next(bool& fires);
-  void enter(State from, State next, bool fires);
-  void compute_command(State next, uint32_t tick);
+  void compute_command(State now, uint32_t tick);
   double skirt_heading();
   // Steps of the sweep towards `side` to the first ray below the skirting level
   // (−1: none); to the first out of the restricted area in `open_steps` (−1: none).
@@ -212,9 +219,8 @@ class Follower final : public rt::PolledMachine<Follower, FollowerState> {
 
   Sensed sensed_{};
   GuidanceCommand command_{};
-  State predicted_ = State::Hold;
   int8_t side_ = 0;
-  int sweep_steps_ = -1;       // of the side chosen in this release's enter(), or −1
+  int sweep_steps_ = -1;       // of the side chosen in this release's choose_side(), or −1
   bool sweep_known_ = false;
   // Progress towards the current waypoint.
   PlanKey progress_key_{};
@@ -239,7 +245,7 @@ inline constexpr rt::Rule<Follower, FollowerState> Follower::kTable[20] = {
     {State::Skirt, State::Stopped, "stop_skirting", &Follower::stop_raised, nullptr},
     {State::Skirt, State::Hold, "lost_skirting", &Follower::not_ready, nullptr},
     {State::Skirt, State::Escape, "entered_skirting", &Follower::inside, nullptr},
-    {State::Skirt, State::Skirt, "switch_side", &Follower::stalled_can_switch, nullptr},
+    {State::Skirt, State::Skirt, "switch_side", &Follower::stalled_can_switch, &Follower::switch_side},
     {State::Skirt, State::Trapped, "trapped", &Follower::stalled, nullptr},
     {State::Skirt, State::Pursue, "clear", &Follower::clear, nullptr},
     {State::Escape, State::Stopped, "stop_escaping", &Follower::stop_raised, nullptr},
@@ -248,6 +254,15 @@ inline constexpr rt::Rule<Follower, FollowerState> Follower::kTable[20] = {
     {State::Escape, State::Skirt, "left_blocked", &Follower::outside, nullptr},
     {State::Trapped, State::Hold, "replanned", &Follower::plan_changed, nullptr},
     {State::Stopped, State::Hold, "restart", &Follower::stop_cleared, nullptr},
+};
+
+// The side is kept through Escape and Hold (it is the skirting's, chosen when
+// skirting begins), so that a brief excursion does not choose afresh.
+inline constexpr rt::StateActions<Follower, FollowerState> Follower::kStateActions[4] = {
+    {State::Pursue, &Follower::forget_side, nullptr},
+    {State::Skirt, &Follower::choose_side, nullptr},
+    {State::Trapped, &Follower::count_trap, nullptr},
+    {State::Stopped, &Follower::forget_side, nullptr},
 };
 
 }  // namespace ugv::guidance

@@ -116,6 +116,139 @@ inline constexpr Rule<Probe, ProbeState> Probe::kTable[1] = {
     {State::Run, State::Run, "tick", nullptr, nullptr},
 };
 
+// What the machines with entry and exit actions did, in order: one letter per
+// action, and the state each action saw.
+struct ActionLog {
+  static constexpr uint8_t kMax = 32;
+  char what[kMax + 1] = {};
+  uint8_t seen[kMax] = {};
+  uint8_t n = 0;
+  void note(char c, uint8_t state) {
+    if (n < kMax) {
+      what[n] = c;
+      seen[n] = state;
+      ++n;
+    }
+  }
+  // The letters since the last call equal `expected`.
+  bool took(const char* expected) {
+    uint8_t i = 0;
+    while (expected[i] != '\0' && i < n && expected[i] == what[i]) ++i;
+    const bool same = expected[i] == '\0' && i == n;
+    clear();
+    return same;
+  }
+  void clear() {
+    for (uint8_t i = 0; i < kMax; ++i) what[i] = '\0';
+    n = 0;
+  }
+};
+
+enum class DoorState : uint8_t { Closed, Open, Locked };
+enum class DoorEdge : uint8_t { open, close, lock, unlock, slam };
+
+// Event-fed, with entry and exit actions: Open has both ('O' entered, 'o' left),
+// Locked an entry only ('L'), Closed none. Item 'o' opens, 'c' closes, 'l'
+// locks, 'u' unlocks, 's' slams an open door (Open -> Open); each notes 't'
+// before its go(). 'X' asks for unlock whatever the state; 'D' for open and
+// close in one item.
+class Door final : public EventMachine<Door, DoorState, DoorEdge, uint8_t> {
+ public:
+  using State = DoorState;
+  using E = DoorEdge;
+  static constexpr bool kTestOnly = true;
+  static constexpr const char* kName = "test.door";
+  static constexpr const char* kStateNames[] = {"Closed", "Open", "Locked"};
+  static constexpr Edge<State, E> kTable[] = {
+      {E::open, State::Closed, State::Open, "open"},
+      {E::close, State::Open, State::Closed, "close"},
+      {E::lock, State::Closed, State::Locked, "lock"},
+      {E::unlock, State::Locked, State::Closed, "unlock"},
+      {E::slam, State::Open, State::Open, "slam"},
+  };
+  static const StateActions<Door, State> kStateActions[2];
+  Door() : EventMachine("door", State::Closed) {}
+
+  ActionLog log;
+  bool went = false;  // what the last go() returned
+
+  void on_item(uint8_t item) {
+    switch (item) {
+      case 'o': step(E::open); break;
+      case 'c': step(E::close); break;
+      case 'l': step(E::lock); break;
+      case 'u': step(E::unlock); break;
+      case 's': step(E::slam); break;
+      case 'X': step(E::unlock); break;
+      case 'D':
+        step(E::open);
+        step(E::close);
+        break;
+      default: break;
+    }
+  }
+
+ private:
+  void step(E edge) {
+    log.note('t', state_index());
+    went = go(edge);
+  }
+  void entered_open() { log.note('O', state_index()); }
+  void left_open() { log.note('o', state_index()); }
+  void entered_locked() { log.note('L', state_index()); }
+};
+
+inline constexpr StateActions<Door, DoorState> Door::kStateActions[2] = {
+    {State::Locked, &Door::entered_locked, nullptr},
+    {State::Open, &Door::entered_open, &Door::left_open},
+};
+
+enum class PumpState : uint8_t { Off, Run, Purge };
+
+// Polled, with entry and exit actions: Run has both ('R' entered, 'r' left),
+// Purge an exit only ('p'); every rule's action notes 't', on_release 'b' and
+// after_rules 'a'. Off -> Run when `start`; Run -> Run when `kick`; Run ->
+// Purge when `stop`; Purge -> Off unconditionally.
+class Pump final : public PolledMachine<Pump, PumpState> {
+ public:
+  using State = PumpState;
+  static constexpr bool kTestOnly = true;
+  static constexpr const char* kName = "test.pump";
+  static constexpr const char* kStateNames[] = {"Off", "Run", "Purge"};
+  static const Rule<Pump, State> kTable[4];
+  static const StateActions<Pump, State> kStateActions[2];
+
+  Pump() : PolledMachine("pump", State::Off) {}
+  bool start = false;
+  bool kick = false;
+  bool stop = false;
+  ActionLog log;
+
+  void on_release() { log.note('b', state_index()); }
+  void after_rules() { log.note('a', state_index()); }
+
+ private:
+  bool started() { return start; }
+  bool kicked() { return kick; }
+  bool stopped() { return stop; }
+  void act() { log.note('t', state_index()); }
+  void entered_run() { log.note('R', state_index()); }
+  void left_run() { log.note('r', state_index()); }
+  void left_purge() { log.note('p', state_index()); }
+};
+
+inline constexpr Rule<Pump, PumpState> Pump::kTable[4] = {
+    {State::Off, State::Run, "start", &Pump::started, &Pump::act},
+    {State::Run, State::Run, "kick", &Pump::kicked, &Pump::act},
+    {State::Run, State::Purge, "stop", &Pump::stopped, &Pump::act},
+    {State::Purge, State::Off, "drained", nullptr, nullptr},
+};
+
+inline constexpr StateActions<Pump, PumpState> Pump::kStateActions[2] = {
+    {State::Run, &Pump::entered_run, &Pump::left_run},
+    {State::Purge, nullptr, &Pump::left_purge},
+};
+
 // Records faults raised while installed.
 struct FaultRecorder {
   static inline uint32_t count = 0;
