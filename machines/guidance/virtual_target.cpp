@@ -73,28 +73,21 @@ bool VirtualTarget::hidden() const {
   return false;
 }
 
-void VirtualTarget::start_at_vehicle() {
-  status_.p_nf_m = vehicle_nf_m_;
-  publish(State::Moving);
-}
+void VirtualTarget::start_at_vehicle() { status_.p_nf_m = vehicle_nf_m_; }
 
 void VirtualTarget::park_on_last() {
   status_.p_nf_m = target_nf_m_;  // the waypoint manager's current one is the last once done
-  publish(State::Done);
 }
 
 void VirtualTarget::wait_here() {
   waited_generation_ = waypoints_->generation;
   waited_index_ = waypoints_->index;
-  publish(State::Waiting);
 }
 
-void VirtualTarget::run_on() { publish(State::Moving); }
-void VirtualTarget::hold_at_leash() { publish(State::Leashed); }
-
-void VirtualTarget::publish(State next) {
-  status_.active = next == State::Moving || next == State::Waiting || next == State::Leashed;
-  status_.waiting = next == State::Waiting;
+void VirtualTarget::publish() {
+  const State s = state();
+  status_.active = s == State::Moving || s == State::Waiting || s == State::Leashed;
+  status_.waiting = s == State::Waiting;
 }
 
 }  // namespace ugv::guidance

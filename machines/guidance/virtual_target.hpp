@@ -60,6 +60,7 @@ class VirtualTarget final : public rt::PolledMachine<VirtualTarget, VtState> {
   static constexpr const char* kName = "guidance.virtual_target";
   static constexpr const char* kStateNames[] = {"Idle", "Moving", "Waiting", "Leashed", "Done"};
   static const rt::Rule<VirtualTarget, State> kTable[8];
+  static const rt::StateActions<VirtualTarget, State> kStateActions[4];
   // The line of sight is sampled every 0.1 m, at most this many points.
   static constexpr uint8_t kMaxSightSamples = 32;
 
@@ -90,9 +91,7 @@ class VirtualTarget final : public rt::PolledMachine<VirtualTarget, VtState> {
   void start_at_vehicle();
   void park_on_last();
   void wait_here();
-  void run_on();
-  void hold_at_leash();
-  void publish(State next);
+  void publish();
   void move(const Eigen::Vector2d& vehicle_nf_m, double dt_s);
   bool hidden() const;
 
@@ -120,11 +119,19 @@ inline constexpr rt::Rule<VirtualTarget, VtState> VirtualTarget::kTable[8] = {
     {State::Idle, State::Moving, "start", &VirtualTarget::can_start, &VirtualTarget::start_at_vehicle},
     {State::Moving, State::Done, "overtaken", &VirtualTarget::mission_done, &VirtualTarget::park_on_last},
     {State::Moving, State::Waiting, "reached", &VirtualTarget::reached, &VirtualTarget::wait_here},
-    {State::Moving, State::Leashed, "leashed", &VirtualTarget::leash_bound, &VirtualTarget::hold_at_leash},
+    {State::Moving, State::Leashed, "leashed", &VirtualTarget::leash_bound, nullptr},
     {State::Waiting, State::Done, "finished", &VirtualTarget::mission_done, &VirtualTarget::park_on_last},
-    {State::Waiting, State::Moving, "released", &VirtualTarget::target_changed, &VirtualTarget::run_on},
-    {State::Leashed, State::Moving, "slack", &VirtualTarget::slack, &VirtualTarget::run_on},
+    {State::Waiting, State::Moving, "released", &VirtualTarget::target_changed, nullptr},
+    {State::Leashed, State::Moving, "slack", &VirtualTarget::slack, nullptr},
     {State::Done, State::Moving, "restart", &VirtualTarget::can_start, &VirtualTarget::start_at_vehicle},
+};
+
+// status() tells the state entered (active, waiting) from the release that enters it.
+inline constexpr rt::StateActions<VirtualTarget, VtState> VirtualTarget::kStateActions[4] = {
+    {State::Moving, &VirtualTarget::publish, nullptr},
+    {State::Waiting, &VirtualTarget::publish, nullptr},
+    {State::Leashed, &VirtualTarget::publish, nullptr},
+    {State::Done, &VirtualTarget::publish, nullptr},
 };
 
 }  // namespace ugv::guidance

@@ -29,17 +29,12 @@ void Waypoints::begin_mission() {
   pending_ = false;
   index_ = 0;
   ++generation_;
-  publish(false);
 }
 
-void Waypoints::next_waypoint() {
-  ++index_;
-  publish(false);
-}
+void Waypoints::next_waypoint() { ++index_; }
 
-void Waypoints::finish() { publish(true); }
-
-void Waypoints::publish(bool stop) {
+void Waypoints::publish() {
+  const bool stop = state() == State::Done;
   status_.current_nf_m = list_[index_];
   status_.index = index_;
   status_.count = count_;

@@ -41,6 +41,7 @@ class Waypoints final : public rt::PolledMachine<Waypoints, WaypointsState> {
   static constexpr const char* kName = "guidance.waypoints";
   static constexpr const char* kStateNames[] = {"Empty", "Active", "Done"};
   static const rt::Rule<Waypoints, State> kTable[5];
+  static const rt::StateActions<Waypoints, State> kStateActions[2];
   static constexpr uint8_t kCapacity = 32;
 
   explicit Waypoints(const WaypointsParams& params = WaypointsParams{},
@@ -66,8 +67,7 @@ class Waypoints final : public rt::PolledMachine<Waypoints, WaypointsState> {
   bool reached() { return reached_; }
   void begin_mission();
   void next_waypoint();
-  void finish();
-  void publish(bool stop);
+  void publish();
 
   WaypointsParams params_;
   rt::RateTransition<Pose>* pose_in_ = nullptr;
@@ -83,9 +83,15 @@ class Waypoints final : public rt::PolledMachine<Waypoints, WaypointsState> {
 inline constexpr rt::Rule<Waypoints, WaypointsState> Waypoints::kTable[5] = {
     {State::Empty, State::Active, "start", &Waypoints::pending, &Waypoints::begin_mission},
     {State::Active, State::Active, "replan", &Waypoints::pending, &Waypoints::begin_mission},
-    {State::Active, State::Done, "finish", &Waypoints::reached_last, &Waypoints::finish},
+    {State::Active, State::Done, "finish", &Waypoints::reached_last, nullptr},
     {State::Active, State::Active, "advance", &Waypoints::reached, &Waypoints::next_waypoint},
     {State::Done, State::Active, "restart", &Waypoints::pending, &Waypoints::begin_mission},
+};
+
+// status() follows every transition (replan and advance enter Active again).
+inline constexpr rt::StateActions<Waypoints, WaypointsState> Waypoints::kStateActions[2] = {
+    {State::Active, &Waypoints::publish, nullptr},
+    {State::Done, &Waypoints::publish, nullptr},
 };
 
 }  // namespace ugv::guidance

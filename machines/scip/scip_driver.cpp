@@ -131,7 +131,6 @@ void ScipDriver::open_line() {
   // The driver owns the UART's rate from the first release: the board may
   // have opened it at any.
   set_line_bitrate(config_.power_on_bitrate);
-  send_probe();
 }
 
 void ScipDriver::send_probe() {
@@ -139,15 +138,12 @@ void ScipDriver::send_probe() {
   send(Command::QT, true);
 }
 
-void ScipDriver::send_switch_blind() {
+void ScipDriver::count_silent_probe() {
   ++faults_.silent_probes;
   consecutive_bad_ = 0;
-  send(Command::Scip20);
 }
 
 void ScipDriver::send_request() { send(config_.request.command); }
-
-void ScipDriver::retry() { send(awaited_); }
 
 void ScipDriver::send_reset() {
   if (garbled()) {
@@ -167,15 +163,9 @@ void ScipDriver::change_bitrate() {
   settle_from_tick_ = now();
 }
 
-void ScipDriver::keep_bitrate() {
-  ++faults_.bitrate_refused;
-  send_laser();
-}
-
 void ScipDriver::after_reset() {
   // RS has put the sensor back at its power-on rate once it had answered.
   if (line_bitrate_ != config_.power_on_bitrate) set_line_bitrate(config_.power_on_bitrate);
-  send_probe();
 }
 
 void ScipDriver::after_silent_reset() {
@@ -195,7 +185,6 @@ void ScipDriver::after_silent_reset() {
       break;
     }
   }
-  send_probe();
 }
 
 }  // namespace ugv::scip

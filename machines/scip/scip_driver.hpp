@@ -8,41 +8,46 @@
 // errors, scans, and the parser's byte count for stalls), writes commands
 // through a ByteSink and sets the board's UART rate through a BitrateSink.
 //
-//  (command sent on the edge in brackets)
-//                                answers_v1, probe_silent [SCIP2.0]
-//  ┌───────┐ start ┌───────┐ ────────────────────────────────▶ ┌────────┐
-//  │ Start │──────▶│ Probe │                                   │ Switch │
-//  └───────┘ [QT]  └───────┘ ─────────────────┐                └────────┘
+//  (command sent on entering the state, on every edge into it, in brackets;
+//  the two retries are edges from a state to itself, so they send it again)
+//                                answers_v1, probe_silent
+//  ┌───────┐ start ┌───────┐ ────────────────────────────────▶ ┌───────────┐
+//  │ Start │──────▶│ Probe │                                   │  Switch   │
+//  └───────┘       │ [QT]  │ ─────────────────┐                │ [SCIP2.0] │
+//                  └───────┘                  │                └───────────┘
 //                      │      answers_v2_ss   ▼     switched_ss   │    │
-//                      │      [SS]       ┌─────────┐ ◀────────────┘    │
-//                      │                 │ Bitrate │      [SS]         │
+//                      │                 ┌─────────┐ ◀────────────┘    │
+//                      │                 │ Bitrate │                   │
+//                      │                 │  [SS]   │                   │
 //                      │                 └─────────┘                   │
 //                      │  bitrate_changed: │     │ bitrate_already     │
 //                      │  the UART follows ▼     │ ("03"),             │
 //                      │            ┌────────┐   │ bitrate_refused     │
 //                      │            │ Settle │   │ (the rate stays)    │
-//                      │            └────────┘   │ [BM]                │
+//                      │            └────────┘   │                     │
 //                      │ answers_v2   │ settled  │                     │ switched
-//                      │ [BM]         │ [BM]     │                     │ [BM]
 //                      ▼              ▼          ▼                     │
 //                 ┌─────────┐ ◀────────────────────────────────────────┘
 //   laser_retry ─▶│ LaserOn │
-//     [BM]        └─────────┘
-//                      │ laser_on [MD/MS, or GD/GS]
+//                 │  [BM]   │
+//                 └─────────┘
+//                      │ laser_on
 //                      ▼
-//                 ┌─────────┐ md_accepted      ┌───────────┐
-// request_retry ─▶│ Request │─────────────────▶│ Streaming │
-//  [same again]   └─────────┘ ◀────────────────└───────────┘
-//                   │     ▲    md_done: a finite MD run is over [MD]
-//           gd_scan ▼     │ gd_next: the period is over [GD]
+//                 ┌───────────┐ md_accepted     ┌───────────┐
+// request_retry ─▶│  Request  │────────────────▶│ Streaming │
+//                 │ [MD/MS or │ ◀───────────────└───────────┘
+//                 │  GD/GS]   │  md_done: a finite MD run is over
+//                 └───────────┘
+//                   │     ▲
+//           gd_scan ▼     │ gd_next: the period is over
 //                 ┌────────┐
 //                 │ GdWait │
 //                 └────────┘
 //
 //  switch_fault, bitrate_fault, laser_fault,  ┌───────────┐ reset_done: the UART back to
-//  request_fault, stream_fault [RS] ─────────▶│ Resetting │   the power-on rate [QT]
-//                                             └───────────┘ reset_timeout: the UART to the
-//                                                 next rate of the hunt [QT] ──────▶ Probe
+//  request_fault, stream_fault ──────────────▶│ Resetting │   the power-on rate
+//                                             │   [RS]    │ reset_timeout: the UART to the
+//                                             └───────────┘   next rate of the hunt ──▶ Probe
 //
 // Bit rate. SS is sent after the protocol probe when a rate other than the
 // power-on rate is configured. "00" (changed): the sensor answers at the new
@@ -173,6 +178,7 @@ class ScipDriver final : public rt::PolledMachine<ScipDriver, DriverState> {
   static constexpr const char* kStateNames[] = {"Start",   "Probe",   "Switch",    "Bitrate", "Settle",
                                                 "LaserOn", "Request", "Streaming", "GdWait",  "Resetting"};
   static const rt::Rule<ScipDriver, State> kTable[25];
+  static const rt::StateActions<ScipDriver, State> kStateActions[6];
 
   explicit ScipDriver(const DriverConfig& config = DriverConfig{}, const char* instance_name = nullptr)
       : PolledMachine(instance_name, State::Start), config_(config), line_bitrate_(config.power_on_bitrate) {}
@@ -225,20 +231,20 @@ class ScipDriver final : public rt::PolledMachine<ScipDriver, DriverState> {
   bool stream_fault() { return garbled() || stalled(); }
   bool reset_silent() { return stalled() || unanswered(); }
 
-  // Actions.
+  // Actions of the rules.
   void open_line();
-  void send_probe();
-  void send_switch() { send(Command::Scip20); }
-  void send_switch_blind();
-  void send_bitrate() { send(Command::SS); }
+  void count_silent_probe();
   void change_bitrate();
-  void keep_bitrate();
-  void send_laser() { send(Command::BM); }
-  void send_request();
-  void retry();
-  void send_reset();
+  void count_bitrate_refused() { ++faults_.bitrate_refused; }
   void after_reset();
   void after_silent_reset();
+  // Entry actions: each state's command.
+  void send_probe();
+  void send_switch() { send(Command::Scip20); }
+  void send_bitrate() { send(Command::SS); }
+  void send_laser() { send(Command::BM); }
+  void send_request();
+  void send_reset();
 
   bool continuous() const {
     return config_.request.command == Command::MD || config_.request.command == Command::MS;
@@ -291,31 +297,42 @@ class ScipDriver final : public rt::PolledMachine<ScipDriver, DriverState> {
 
 inline constexpr rt::Rule<ScipDriver, DriverState> ScipDriver::kTable[25] = {
     {State::Start, State::Probe, "start", &ScipDriver::always, &ScipDriver::open_line},
-    {State::Probe, State::Bitrate, "answers_v2_ss", &ScipDriver::answered_v2_set_rate, &ScipDriver::send_bitrate},
-    {State::Probe, State::LaserOn, "answers_v2", &ScipDriver::answered_v2, &ScipDriver::send_laser},
-    {State::Probe, State::Switch, "answers_v1", &ScipDriver::answered_v1, &ScipDriver::send_switch},
-    {State::Probe, State::Switch, "probe_silent", &ScipDriver::fault, &ScipDriver::send_switch_blind},
-    {State::Switch, State::Bitrate, "switched_ss", &ScipDriver::switched_set_rate, &ScipDriver::send_bitrate},
-    {State::Switch, State::LaserOn, "switched", &ScipDriver::switched, &ScipDriver::send_laser},
-    {State::Switch, State::Resetting, "switch_fault", &ScipDriver::fault, &ScipDriver::send_reset},
+    {State::Probe, State::Bitrate, "answers_v2_ss", &ScipDriver::answered_v2_set_rate, nullptr},
+    {State::Probe, State::LaserOn, "answers_v2", &ScipDriver::answered_v2, nullptr},
+    {State::Probe, State::Switch, "answers_v1", &ScipDriver::answered_v1, nullptr},
+    {State::Probe, State::Switch, "probe_silent", &ScipDriver::fault, &ScipDriver::count_silent_probe},
+    {State::Switch, State::Bitrate, "switched_ss", &ScipDriver::switched_set_rate, nullptr},
+    {State::Switch, State::LaserOn, "switched", &ScipDriver::switched, nullptr},
+    {State::Switch, State::Resetting, "switch_fault", &ScipDriver::fault, nullptr},
     {State::Bitrate, State::Settle, "bitrate_changed", &ScipDriver::bitrate_changed, &ScipDriver::change_bitrate},
-    {State::Bitrate, State::LaserOn, "bitrate_already", &ScipDriver::bitrate_already, &ScipDriver::send_laser},
-    {State::Bitrate, State::LaserOn, "bitrate_refused", &ScipDriver::bitrate_refused, &ScipDriver::keep_bitrate},
-    {State::Bitrate, State::Resetting, "bitrate_fault", &ScipDriver::fault, &ScipDriver::send_reset},
-    {State::Settle, State::LaserOn, "settled", &ScipDriver::settled, &ScipDriver::send_laser},
-    {State::LaserOn, State::Request, "laser_on", &ScipDriver::laser_ok, &ScipDriver::send_request},
-    {State::LaserOn, State::Resetting, "laser_fault", &ScipDriver::fault, &ScipDriver::send_reset},
-    {State::LaserOn, State::LaserOn, "laser_retry", &ScipDriver::laser_refused, &ScipDriver::retry},
+    {State::Bitrate, State::LaserOn, "bitrate_already", &ScipDriver::bitrate_already, nullptr},
+    {State::Bitrate, State::LaserOn, "bitrate_refused", &ScipDriver::bitrate_refused,
+     &ScipDriver::count_bitrate_refused},
+    {State::Bitrate, State::Resetting, "bitrate_fault", &ScipDriver::fault, nullptr},
+    {State::Settle, State::LaserOn, "settled", &ScipDriver::settled, nullptr},
+    {State::LaserOn, State::Request, "laser_on", &ScipDriver::laser_ok, nullptr},
+    {State::LaserOn, State::Resetting, "laser_fault", &ScipDriver::fault, nullptr},
+    {State::LaserOn, State::LaserOn, "laser_retry", &ScipDriver::laser_refused, nullptr},
     {State::Request, State::Streaming, "md_accepted", &ScipDriver::md_accepted, nullptr},
     {State::Request, State::GdWait, "gd_scan", &ScipDriver::gd_scan, nullptr},
-    {State::Request, State::Resetting, "request_fault", &ScipDriver::fault, &ScipDriver::send_reset},
-    {State::Request, State::Request, "request_retry", &ScipDriver::request_refused, &ScipDriver::retry},
-    {State::Streaming, State::Request, "md_done", &ScipDriver::md_done, &ScipDriver::send_request},
-    {State::Streaming, State::Resetting, "stream_fault", &ScipDriver::stream_fault, &ScipDriver::send_reset},
-    {State::GdWait, State::Request, "gd_next", &ScipDriver::gd_due, &ScipDriver::send_request},
+    {State::Request, State::Resetting, "request_fault", &ScipDriver::fault, nullptr},
+    {State::Request, State::Request, "request_retry", &ScipDriver::request_refused, nullptr},
+    {State::Streaming, State::Request, "md_done", &ScipDriver::md_done, nullptr},
+    {State::Streaming, State::Resetting, "stream_fault", &ScipDriver::stream_fault, nullptr},
+    {State::GdWait, State::Request, "gd_next", &ScipDriver::gd_due, nullptr},
     {State::Resetting, State::Probe, "reset_done", &ScipDriver::reset_answered, &ScipDriver::after_reset},
     {State::Resetting, State::Probe, "reset_timeout", &ScipDriver::reset_silent,
      &ScipDriver::after_silent_reset},
+};
+
+// The rules' actions set the line up (its rate) before the command goes out.
+inline constexpr rt::StateActions<ScipDriver, DriverState> ScipDriver::kStateActions[6] = {
+    {State::Probe, &ScipDriver::send_probe, nullptr},
+    {State::Switch, &ScipDriver::send_switch, nullptr},
+    {State::Bitrate, &ScipDriver::send_bitrate, nullptr},
+    {State::LaserOn, &ScipDriver::send_laser, nullptr},
+    {State::Request, &ScipDriver::send_request, nullptr},
+    {State::Resetting, &ScipDriver::send_reset, nullptr},
 };
 
 }  // namespace ugv::scip
