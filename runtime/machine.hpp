@@ -298,8 +298,6 @@ class MachineCore : public MachineBase {
   }
 
  private:
-  D& self() { return static_cast<D&>(*this); }
-
   template <bool Entry, size_t... I>
   void run_action(uint8_t s, std::index_sequence<I...>) {
     (void)(run_action_if<Entry, I>(s) || ...);
@@ -310,7 +308,7 @@ class MachineCore : public MachineBase {
     const StateActions<D, S>& a = D::kStateActions[I];
     if (static_cast<uint8_t>(a.state) != s) return false;
     void (D::*action)() = Entry ? a.on_entry : a.on_exit;
-    if (action != nullptr) (self().*action)();
+    if (action != nullptr) (static_cast<D&>(*this).*action)();
     return true;
   }
 
