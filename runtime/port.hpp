@@ -54,25 +54,26 @@ class Out {
   // commit) only on an output without unit-delay readers, whose previous value
   // this buffer can be.
   T& begin_write(uint32_t tick) {
-    Sample<T>& newest = slots_[newest_];
-    if (newest.seq != 0 && newest.written_tick == tick) {
-      coalesce_ = true;  // a second write in this tick replaces the first
-      return scratch(newest);
-    }
-    coalesce_ = false;
-    return slots_[newest_ ^ 1u].value;
+    // A second write in this tick replaces the first: the newest slot itself,
+    // whose readers (all in later slots or releases) have not read it since.
+    return replaces(tick) ? slots_[newest_].value : slots_[newest_ ^ 1u].value;
   }
   void commit(uint32_t tick) {
-    if (coalesce_) {
-      coalesce_ = false;
-      slots_[newest_].seq = ++seq_;
+    const uint32_t seq = slots_[newest_].seq + 1u;
+    if (replaces(tick)) {
+      slots_[newest_].seq = seq;
       return;
     }
     Sample<T>& next = slots_[newest_ ^ 1u];
-    next.seq = ++seq_;
+    next.seq = seq;
     next.written_tick = tick;
     newest_ ^= 1u;
   }
+
+  // The delay of this output's unit-delay readers: the writer's period (set
+  // when the node binds them).
+  void set_delay(uint32_t delay_ticks) { delay_ticks_ = delay_ticks; }
+  uint32_t delay_ticks() const { return delay_ticks_; }
 
   // What a reader with `delay_ticks` sees at `tick` (0: hold).
   const Sample<T>& read(uint32_t tick, uint32_t delay_ticks = 0) const {
@@ -85,14 +86,14 @@ class Out {
   }
 
  private:
-  // The newest slot itself: its readers (all in later slots or releases) have
-  // not read it in this tick before this write, so it is rewritten in place.
-  T& scratch(Sample<T>& newest) { return newest.value; }
+  bool replaces(uint32_t tick) const {
+    const Sample<T>& newest = slots_[newest_];
+    return newest.seq != 0 && newest.written_tick == tick;
+  }
 
   Sample<T> slots_[2]{};
-  uint32_t seq_ = 0;
+  uint32_t delay_ticks_ = 0;
   uint8_t newest_ = 0;
-  bool coalesce_ = false;
 };
 
 template <class T>
@@ -101,20 +102,27 @@ class In {
   using Value = T;
 
   // The sample visible at this reader's release at `tick`.
-  const Sample<T>& read(uint32_t tick) const { return source_->read(tick, delay_ticks_); }
-  bool bound() const { return source_ != nullptr; }
-  uint32_t delay_ticks() const { return delay_ticks_; }
+  const Sample<T>& read(uint32_t tick) const {
+    const Out<T>& o = source();
+    return o.read(tick, delayed() ? o.delay_ticks() : 0);
+  }
+  bool bound() const { return source_ != 0; }
+  uint32_t delay_ticks() const { return delayed() ? source().delay_ticks() : 0; }
 
-  // Set by the node (node.hpp) from the writer's and this reader's slots; tests
-  // and tools bind by hand.
-  void bind(const Out<T>& source, uint32_t delay_ticks = 0) {
-    source_ = &source;
-    delay_ticks_ = delay_ticks;
+  // Set by the node (node.hpp) from the writer's and this reader's slots: 0 to
+  // hold, else the writer's period. Tests and tools bind by hand.
+  void bind(Out<T>& source, uint32_t delay_ticks = 0) {
+    if (delay_ticks != 0) source.set_delay(delay_ticks);
+    source_ = reinterpret_cast<uintptr_t>(&source) | (delay_ticks != 0 ? 1u : 0u);
   }
 
  private:
-  const Out<T>* source_ = nullptr;
-  uint32_t delay_ticks_ = 0;
+  // The output's address, its lowest bit set for a unit-delay reader (an Out
+  // is word-aligned): a reader is one word of RAM, and a node has many.
+  const Out<T>& source() const { return *reinterpret_cast<const Out<T>*>(source_ & ~uintptr_t{1}); }
+  bool delayed() const { return (source_ & 1u) != 0; }
+
+  uintptr_t source_ = 0;
 };
 
 template <class T>

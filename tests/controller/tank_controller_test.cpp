@@ -57,7 +57,7 @@ struct Rig {
 }  // namespace
 
 UGV_TEST(ControllerWrap, WrapsIntoMinusPiExclusivePiInclusive) {
-  using guidance::wrap_pi;
+  using msg::wrap_pi;
   UGV_EXPECT_NEAR(msg::wrap_pi(msg::kPi), msg::kPi, 1e-15);
   UGV_EXPECT_NEAR(msg::wrap_pi(-msg::kPi), msg::kPi, 1e-15);
   UGV_EXPECT_NEAR(msg::wrap_pi(3.0 * msg::kPi), msg::kPi, 1e-12);

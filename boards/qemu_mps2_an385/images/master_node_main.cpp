@@ -12,6 +12,7 @@
 
 namespace mps2 = ugv::boards::mps2;
 namespace master = ugv::nodes::master;
+namespace msg = ugv::msg;
 
 namespace {
 constexpr uint32_t kSlcanBaud = 115200;

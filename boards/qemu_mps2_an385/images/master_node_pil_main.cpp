@@ -12,6 +12,7 @@
 namespace board = ugv::boards::mps2::pil_board;
 namespace pil = ugv::boards::pil;
 namespace master = ugv::nodes::master;
+namespace msg = ugv::msg;
 
 namespace {
 char g_status[160];  // the status line leaves in pieces of this size
