@@ -1,9 +1,7 @@
 #include "boards/host/plant_link.hpp"
 
-#include <cmath>
-
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
 
 namespace ugv::boards::host {
 
@@ -11,11 +9,12 @@ PlantLink::PlantLink(can::CanPort port, uint32_t stale_ticks) : port_(port), sta
 
 bool PlantLink::take(const can::CanFrame& f) {
   if (f.id != can::id::plant_encoders) return false;
-  if (f.dlc != can::message(can::id::plant_encoders).dlc) {
+  can::PlantEncoders e;
+  if (!can::decode(f, e).frame_ok()) {
     ++counters_.encoder_malformed;
     return true;
   }
-  const uint8_t seq = static_cast<uint8_t>(can::unpack_raw(f, can::plant_encoders::seq));
+  const auto seq = static_cast<uint8_t>(e.seq);
   if (have_counts_) {
     const uint8_t step = static_cast<uint8_t>(seq - encoder_seq_);
     if (step == 0) {
@@ -25,8 +24,8 @@ bool PlantLink::take(const can::CanFrame& f) {
     counters_.encoder_lost += static_cast<uint8_t>(step - 1);
   }
   encoder_seq_ = seq;
-  counts_.left = static_cast<uint16_t>(can::unpack_raw(f, can::plant_encoders::left_count));
-  counts_.right = static_cast<uint16_t>(can::unpack_raw(f, can::plant_encoders::right_count));
+  counts_.left = static_cast<uint16_t>(e.left_count);
+  counts_.right = static_cast<uint16_t>(e.right_count);
   have_counts_ = true;
   counts_tick_ = tick_;
   ++counters_.encoder_frames;
@@ -45,13 +44,14 @@ bool PlantLink::read_encoders(dead_reckoning::EncoderCounts& counts) {
 
 can::CanFrame PlantLink::pwm_frame(const pwm::PwmDuty& duty, uint8_t seq) {
   can::CanFrame f = can::make_frame(can::message(can::id::plant_pwm));
-  const can::Signal* signals[pwm::kChannels] = {&can::plant_pwm::right_forward, &can::plant_pwm::right_back,
-                                                &can::plant_pwm::left_forward, &can::plant_pwm::left_back};
-  for (uint8_t c = 0; c < pwm::kChannels; ++c) {
-    const double d = duty.duty[c];
-    can::pack_saturated(f, *signals[c], std::isfinite(d) ? d : 0.0);
-  }
-  can::pack_raw(f, can::plant_pwm::seq, seq);
+  // The map's duties saturate at 0 and 1; a NaN or infinite duty is refused,
+  // and so sent as 0 (off).
+  can::encode(can::PlantPwm{.right_forward = duty.duty[pwm::kRightForward],
+                            .right_back = duty.duty[pwm::kRightBack],
+                            .left_forward = duty.duty[pwm::kLeftForward],
+                            .left_back = duty.duty[pwm::kLeftBack],
+                            .seq = seq},
+              f);
   return f;
 }
 

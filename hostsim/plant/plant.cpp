@@ -16,7 +16,7 @@
 #include "hostsim/sensors/uart.hpp"
 #include "machines/can/bit_length.hpp"
 #include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
+#include "machines/can/codec.hpp"
 
 namespace ugv::hostsim::plant {
 namespace {
@@ -232,23 +232,26 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
     result.can_log.push_back({world_ns, fr});
     switch (fr.id) {
       case can::id::plant_pwm: {
-        if (fr.dlc != can::message(can::id::plant_pwm).dlc) break;
-        const uint8_t seq = static_cast<uint8_t>(can::unpack_raw(fr, can::plant_pwm::seq));
+        can::PlantPwm pwm;
+        if (!can::decode(fr, pwm).frame_ok()) break;
+        const auto seq = static_cast<uint8_t>(pwm.seq);
         if (have_pwm_seq) pwm_lost += static_cast<uint8_t>(seq - pwm_seq - 1);
         pwm_seq = seq;
         have_pwm_seq = true;
-        duties.right_forward = can::unpack(fr, can::plant_pwm::right_forward);
-        duties.right_back = can::unpack(fr, can::plant_pwm::right_back);
-        duties.left_forward = can::unpack(fr, can::plant_pwm::left_forward);
-        duties.left_back = can::unpack(fr, can::plant_pwm::left_back);
+        duties.right_forward = pwm.right_forward;
+        duties.right_back = pwm.right_back;
+        duties.left_forward = pwm.left_forward;
+        duties.left_back = pwm.left_back;
         last_pwm_ns = world_ns;
         ++pwm_frames;
         break;
       }
       case can::id::telemetry_pose: {
-        master.x_m = can::unpack(fr, can::telemetry_pose::x_m);
-        master.y_m = can::unpack(fr, can::telemetry_pose::y_m);
-        master.heading_rad = can::unpack(fr, can::telemetry_pose::heading_deg) * kDegToRad;
+        can::TelemetryPose pose;
+        can::decode(fr, pose);
+        master.x_m = pose.x_m;
+        master.y_m = pose.y_m;
+        master.heading_rad = pose.heading_deg * kDegToRad;
         master.pose_known = true;
         const world::Pose& p = w.world.tank().pose();
         pose_err_sum += std::hypot(master.x_m - p.x_m, master.y_m - p.y_m);
@@ -260,25 +263,32 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
         break;
       }
       case can::id::telemetry_target: {
-        master.vt_x_m = can::unpack(fr, can::telemetry_target::vt_x_m);
-        master.vt_y_m = can::unpack(fr, can::telemetry_target::vt_y_m);
-        master.waypoint_index = static_cast<int>(can::unpack_raw(fr, can::telemetry_target::waypoint_index));
-        master.stop = can::unpack_raw(fr, can::telemetry_target::stop) != 0;
-        master.guidance_mode = static_cast<int>(can::unpack_raw(fr, can::telemetry_target::guidance_mode));
+        can::TelemetryTarget target;
+        can::decode(fr, target);
+        master.vt_x_m = target.vt_x_m;
+        master.vt_y_m = target.vt_y_m;
+        master.waypoint_index = target.waypoint_index;
+        master.stop = target.stop;
+        master.guidance_mode = target.guidance_mode;
         master.target_known = true;
         reach_waypoints_up_to(master.stop ? n_wp : static_cast<size_t>(master.waypoint_index));
         break;
       }
-      case can::id::telemetry_command:
-        master.cmd_heading_rad = can::unpack(fr, can::telemetry_command::cmd_heading_deg) * kDegToRad;
-        master.cmd_speed_mps = can::unpack(fr, can::telemetry_command::cmd_speed_mps);
+      case can::id::telemetry_command: {
+        can::TelemetryCommand command;
+        can::decode(fr, command);
+        master.cmd_heading_rad = command.cmd_heading_deg * kDegToRad;
+        master.cmd_speed_mps = command.cmd_speed_mps;
         break;
+      }
       case can::id::telemetry_track: {
-        TrackReport& t = master.tracks[static_cast<int>(can::unpack_raw(fr, can::telemetry_track::track_id))];
-        t.x_m = can::unpack(fr, can::telemetry_track::centre_x_m);
-        t.y_m = can::unpack(fr, can::telemetry_track::centre_y_m);
-        t.r_m = can::unpack(fr, can::telemetry_track::radius_m);
-        t.hits = static_cast<int>(can::unpack_raw(fr, can::telemetry_track::hits));
+        can::TelemetryTrack track;
+        can::decode(fr, track);
+        TrackReport& t = master.tracks[static_cast<int>(track.track_id)];
+        t.x_m = track.centre_x_m;
+        t.y_m = track.centre_y_m;
+        t.r_m = track.radius_m;
+        t.hits = static_cast<int>(track.hits);
         break;
       }
       default:
@@ -339,9 +349,10 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
     // 6. the encoders, latched every 10 ms
     if ((k + 1) % 10 == 0) {
       encoder_frame = can::make_frame(can::message(can::id::plant_encoders));
-      can::pack_raw(encoder_frame, can::plant_encoders::left_count, w.world.tank().encoder_left());
-      can::pack_raw(encoder_frame, can::plant_encoders::right_count, w.world.tank().encoder_right());
-      can::pack_raw(encoder_frame, can::plant_encoders::seq, encoder_seq++);
+      can::encode(can::PlantEncoders{.left_count = w.world.tank().encoder_left(),
+                                     .right_count = w.world.tank().encoder_right(),
+                                     .seq = encoder_seq++},
+                  encoder_frame);
       encoder_pending = true;
     }
     if (encoder_pending) {

@@ -19,7 +19,7 @@
 #include "hostsim/sim/master_config.hpp"
 #include "hostsim/sim/node_set.hpp"
 #include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
+#include "machines/can/codec.hpp"
 #include "nodes/compass/compass_node.hpp"
 #include "nodes/gps_lrf/gps_lrf_node.hpp"
 #include "nodes/master/master_node.hpp"
@@ -177,11 +177,12 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
   int plant_node = -1;
   if (options.drive_frames) {
     plant_node = can_bus.attach("plant", [&drive_plant](const can::CanFrame& f, int64_t t_ns) {
-      if (f.id != can::id::plant_pwm || f.dlc != can::message(can::id::plant_pwm).dlc) return;
-      drive_plant.duties.right_forward = can::unpack(f, can::plant_pwm::right_forward);
-      drive_plant.duties.right_back = can::unpack(f, can::plant_pwm::right_back);
-      drive_plant.duties.left_forward = can::unpack(f, can::plant_pwm::left_forward);
-      drive_plant.duties.left_back = can::unpack(f, can::plant_pwm::left_back);
+      can::PlantPwm pwm;
+      if (!can::decode(f, pwm).frame_ok()) return;
+      drive_plant.duties.right_forward = pwm.right_forward;
+      drive_plant.duties.right_back = pwm.right_back;
+      drive_plant.duties.left_forward = pwm.left_forward;
+      drive_plant.duties.left_back = pwm.left_back;
       drive_plant.last_pwm_ns = t_ns;
       ++drive_plant.pwm_frames;
     });
@@ -278,9 +279,10 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
       if ((k + 1) % 10 == 0) {
         can::CanFrame& e = drive_plant.encoder_frame;
         e = can::make_frame(can::message(can::id::plant_encoders));
-        can::pack_raw(e, can::plant_encoders::left_count, w.world.tank().encoder_left());
-        can::pack_raw(e, can::plant_encoders::right_count, w.world.tank().encoder_right());
-        can::pack_raw(e, can::plant_encoders::seq, drive_plant.encoder_seq++);
+        can::encode(can::PlantEncoders{.left_count = w.world.tank().encoder_left(),
+                                       .right_count = w.world.tank().encoder_right(),
+                                       .seq = drive_plant.encoder_seq++},
+                    e);
         drive_plant.encoder_pending = true;
       }
       const can::CanPort plant_port = can_bus.port(plant_node);

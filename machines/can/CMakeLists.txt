@@ -8,6 +8,7 @@ ugv_component(ugv_can PORTABLE MACHINES
   DEPENDS ugv_runtime
   TESTS
     tests/can/dbc_test.cpp
+    tests/can/codec_test.cpp
     tests/can/bus_load_test.cpp
     tests/can/stuffing_search_test.cpp
   PORTABLE_TESTS

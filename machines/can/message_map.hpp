@@ -20,8 +20,12 @@
 //   71.6 min; compare by unsigned difference). Heartbeats relate node clocks: the
 //   receiver stamps each heartbeat on its own clock.
 // - Counters that a receiver differences (seq, error counters) wrap; uptime saturates.
-// - Ranges: pack() refuses a value whose quantised raw value falls outside [min, max].
-//   A signal with min == max == 0 is checked against its raw width only.
+// - Ranges: each signal says what its senders do with a value whose quantised raw
+//   value falls outside [min, max] (Limit): refuse it (the signal is sent as raw 0
+//   and the encoder says which signal it refused), saturate at the limit, wrap
+//   (counters: the low bits), or take it modulo one turn (angles: [min, max] and one
+//   step more is the turn, 360.00° is sent as 0.00°). A signal with min == max == 0
+//   is checked against its raw width only. machines/can/codec.hpp does all of it.
 // - Quantisation: heading 0.01° (≤ 0.005° error). Latitude (int31) and longitude
 //   (int32) in 1e-7°: one step is 1.106–1.117 cm along a meridian and at most
 //   1.113 cm along a parallel, so rounding to the nearest step errs by at most 0.56 cm.
@@ -58,6 +62,9 @@ inline constexpr uint8_t kToNobody = 0;  // telemetry: for loggers and tools onl
 
 enum class ByteOrder : uint8_t { intel, motorola };  // only intel is used (and supported)
 
+// What a sender does with a value outside the signal's range (see the conventions).
+enum class Limit : uint8_t { refuse, saturate, wrap, cyclic };
+
 struct ValueName {
   int64_t raw;
   const char* name;
@@ -77,6 +84,7 @@ struct Signal {
   const char* comment;
   const ValueName* values = nullptr;
   uint8_t value_count = 0;
+  Limit limit = Limit::refuse;
 };
 
 struct Message {
@@ -106,6 +114,13 @@ constexpr Signal with_values(Signal sig, const ValueName (&values)[N]) {
   sig.value_count = static_cast<uint8_t>(N);
   return sig;
 }
+constexpr Signal with_limit(Signal sig, Limit limit) {
+  sig.limit = limit;
+  return sig;
+}
+constexpr Signal saturating(Signal sig) { return with_limit(sig, Limit::saturate); }
+constexpr Signal wrapping(Signal sig) { return with_limit(sig, Limit::wrap); }
+constexpr Signal cyclic(Signal sig) { return with_limit(sig, Limit::cyclic); }
 template <size_t N>
 constexpr Message message(uint16_t id, const char* name, Node sender, uint8_t receivers,
                           uint16_t period_ms, uint8_t dlc, const Signal (&signals)[N],
@@ -136,8 +151,8 @@ inline constexpr ValueName kModes[] = {{0, "starting"}, {1, "running"}, {2, "deg
 inline constexpr Signal kSignals[] = {
     detail::u("node_time_us", 0, 32, 1, 0, detail::kU32Max, "us",
               "sender clock when the frame was queued"),
-    detail::u("uptime_s", 32, 16, 1, 0, 65535, "s", "seconds since start, saturating"),
-    detail::u("seq", 48, 8, 1, 0, 255, "", "heartbeat counter, wraps"),
+    detail::saturating(detail::u("uptime_s", 32, 16, 1, 0, 65535, "s", "seconds since start, saturating")),
+    detail::wrapping(detail::u("seq", 48, 8, 1, 0, 255, "", "heartbeat counter, wraps")),
     detail::with_values(detail::u("mode", 56, 4, 1, 0, 3, "", "node mode"), kModes),
 };
 UGV_CAN_SIGNAL(node_time_us);
@@ -153,11 +168,15 @@ UGV_CAN_SIGNAL(mode);
 // frame (a gap) from a repeated one, and a silent sender by the frames' age.
 namespace plant_pwm {
 inline constexpr Signal kSignals[] = {
-    detail::u("right_forward", 0, 14, 0.0001, 0, 1, "", "duty of the right track's forward channel"),
-    detail::u("right_back", 14, 14, 0.0001, 0, 1, "", "duty of the right track's reverse channel"),
-    detail::u("left_forward", 28, 14, 0.0001, 0, 1, "", "duty of the left track's forward channel"),
-    detail::u("left_back", 42, 14, 0.0001, 0, 1, "", "duty of the left track's reverse channel"),
-    detail::u("seq", 56, 8, 1, 0, 255, "", "frame counter, wraps"),
+    detail::saturating(detail::u("right_forward", 0, 14, 0.0001, 0, 1, "",
+                                 "duty of the right track's forward channel")),
+    detail::saturating(detail::u("right_back", 14, 14, 0.0001, 0, 1, "",
+                                 "duty of the right track's reverse channel")),
+    detail::saturating(detail::u("left_forward", 28, 14, 0.0001, 0, 1, "",
+                                 "duty of the left track's forward channel")),
+    detail::saturating(detail::u("left_back", 42, 14, 0.0001, 0, 1, "",
+                                 "duty of the left track's reverse channel")),
+    detail::wrapping(detail::u("seq", 56, 8, 1, 0, 255, "", "frame counter, wraps")),
 };
 UGV_CAN_SIGNAL(right_forward);
 UGV_CAN_SIGNAL(right_back);
@@ -168,9 +187,11 @@ UGV_CAN_SIGNAL(seq);
 
 namespace plant_encoders {
 inline constexpr Signal kSignals[] = {
-    detail::u("left_count", 0, 16, 1, 0, 65535, "", "left track's free-running quadrature counter, wraps"),
-    detail::u("right_count", 16, 16, 1, 0, 65535, "", "right track's free-running quadrature counter, wraps"),
-    detail::u("seq", 32, 8, 1, 0, 255, "", "frame counter, wraps: a gap is a lost frame"),
+    detail::wrapping(detail::u("left_count", 0, 16, 1, 0, 65535, "",
+                               "left track's free-running quadrature counter, wraps")),
+    detail::wrapping(detail::u("right_count", 16, 16, 1, 0, 65535, "",
+                               "right track's free-running quadrature counter, wraps")),
+    detail::wrapping(detail::u("seq", 32, 8, 1, 0, 255, "", "frame counter, wraps: a gap is a lost frame")),
 };
 UGV_CAN_SIGNAL(left_count);
 UGV_CAN_SIGNAL(right_count);
@@ -181,8 +202,8 @@ UGV_CAN_SIGNAL(seq);
 namespace compass_heading {
 inline constexpr ValueName kSources[] = {{0, "hdt"}, {1, "hdg_sentence_variation"}, {2, "hdg_configured_variation"}};
 inline constexpr Signal kSignals[] = {
-    detail::u("heading_deg", 0, 16, 0.01, 0, 359.99, "deg",
-              "true heading, clockwise from true north; 360.00 is sent as 0.00"),
+    detail::cyclic(detail::u("heading_deg", 0, 16, 0.01, 0, 359.99, "deg",
+                             "true heading, clockwise from true north; 360.00 is sent as 0.00")),
     detail::u("sample_time_us", 16, 32, 1, 0, detail::kU32Max, "us",
               "compass node clock when the sentence's first byte arrived"),
     detail::with_values(detail::u("source", 48, 2, 1, 0, 2, "", "how the true heading was obtained"), kSources),
@@ -195,9 +216,12 @@ UGV_CAN_SIGNAL(source);
 // ── GPS ────────────────────────────────────────────────────────────────────────────
 namespace gps_position {
 inline constexpr Signal kSignals[] = {
-    detail::s("latitude_deg", 0, 31, 1e-7, -90, 90, "deg", "WGS84 latitude, north positive"),
-    detail::u("fix_parity", 31, 1, 1, 0, 1, "", "lowest bit of the fix's fix_seq (gps_time, gps_status)"),
-    detail::s("longitude_deg", 32, 32, 1e-7, -180, 180, "deg", "WGS84 longitude, east positive"),
+    detail::saturating(detail::s("latitude_deg", 0, 31, 1e-7, -90, 90, "deg",
+                                 "WGS84 latitude, north positive")),
+    detail::wrapping(detail::u("fix_parity", 31, 1, 1, 0, 1, "",
+                               "lowest bit of the fix's fix_seq (gps_time, gps_status)")),
+    detail::saturating(detail::s("longitude_deg", 32, 32, 1e-7, -180, 180, "deg",
+                                 "WGS84 longitude, east positive")),
 };
 UGV_CAN_SIGNAL(latitude_deg);
 UGV_CAN_SIGNAL(fix_parity);
@@ -209,7 +233,8 @@ inline constexpr Signal kSignals[] = {
     detail::u("sample_time_us", 0, 32, 1, 0, detail::kU32Max, "us",
               "gps_lrf node clock when the GGA sentence's first byte arrived"),
     detail::u("utc_time_s", 32, 27, 0.001, 0, 86400.999, "s", "UTC time of day of the fix (86400.x: leap second)"),
-    detail::u("fix_seq", 59, 5, 1, 0, 31, "", "fix counter, wraps; equal in gps_time and gps_status of one fix"),
+    detail::wrapping(detail::u("fix_seq", 59, 5, 1, 0, 31, "",
+                               "fix counter, wraps; equal in gps_time and gps_status of one fix")),
 };
 UGV_CAN_SIGNAL(sample_time_us);
 UGV_CAN_SIGNAL(utc_time_s);
@@ -222,11 +247,13 @@ inline constexpr ValueName kQualities[] = {{0, "invalid"},   {1, "gps"},       {
                                            {6, "estimated"}, {7, "manual"},    {8, "simulation"}};
 inline constexpr Signal kSignals[] = {
     detail::with_values(detail::u("quality", 0, 4, 1, 0, 8, "", "GGA fix quality"), kQualities),
-    detail::u("satellites", 4, 6, 1, 0, 63, "", "satellites in use"),
-    detail::u("hdop", 10, 14, 0.01, 0, 163.83, "", "horizontal dilution of precision"),
-    detail::u("diff_age_s", 24, 12, 0.1, 0, 409.5, "s", "age of differential corrections, 0 without"),
-    detail::s("altitude_m", 36, 20, 0.1, -1000, 18000, "m", "antenna altitude above mean sea level"),
-    detail::u("fix_seq", 56, 5, 1, 0, 31, "", "fix counter, as in gps_time"),
+    detail::saturating(detail::u("satellites", 4, 6, 1, 0, 63, "", "satellites in use")),
+    detail::saturating(detail::u("hdop", 10, 14, 0.01, 0, 163.83, "", "horizontal dilution of precision")),
+    detail::saturating(detail::u("diff_age_s", 24, 12, 0.1, 0, 409.5, "s",
+                                 "age of differential corrections, 0 without")),
+    detail::saturating(detail::s("altitude_m", 36, 20, 0.1, -1000, 18000, "m",
+                                 "antenna altitude above mean sea level")),
+    detail::wrapping(detail::u("fix_seq", 56, 5, 1, 0, 31, "", "fix counter, as in gps_time")),
 };
 UGV_CAN_SIGNAL(quality);
 UGV_CAN_SIGNAL(satellites);
@@ -238,8 +265,9 @@ UGV_CAN_SIGNAL(fix_seq);
 
 namespace gps_velocity {
 inline constexpr Signal kSignals[] = {
-    detail::u("speed_mps", 0, 16, 0.01, 0, 655.35, "m/s", "speed over ground (RMC)"),
-    detail::u("course_deg", 16, 16, 0.01, 0, 359.99, "deg", "true course over ground, clockwise from north"),
+    detail::saturating(detail::u("speed_mps", 0, 16, 0.01, 0, 655.35, "m/s", "speed over ground (RMC)")),
+    detail::cyclic(detail::u("course_deg", 16, 16, 0.01, 0, 359.99, "deg",
+                             "true course over ground, clockwise from north")),
     detail::u("sample_time_us", 32, 32, 1, 0, detail::kU32Max, "us",
               "gps_lrf node clock when the RMC sentence's first byte arrived"),
 };
@@ -251,7 +279,7 @@ UGV_CAN_SIGNAL(sample_time_us);
 // ── laser scan ─────────────────────────────────────────────────────────────────────
 namespace scan_begin {
 inline constexpr Signal kSignals[] = {
-    detail::u("scan_id", 0, 8, 1, 0, 255, "", "scan counter, wraps"),
+    detail::wrapping(detail::u("scan_id", 0, 8, 1, 0, 255, "", "scan counter, wraps")),
     detail::u("start_time_us", 8, 32, 1, 0, detail::kU32Max, "us",
               "gps_lrf node clock when the mirror passed step 0; step s was measured at "
               "start_time_us + s * 100000 / 1024"),
@@ -268,8 +296,9 @@ UGV_CAN_SIGNAL(cluster);
 
 namespace scan_data {
 inline constexpr Signal kSignals[] = {
-    detail::u("scan_id", 0, 4, 1, 0, 15, "", "low 4 bits of the scan id"),
-    detail::u("frame_index", 4, 4, 1, 0, 15, "", "low 4 bits of this frame's index in the scan"),
+    detail::wrapping(detail::u("scan_id", 0, 4, 1, 0, 15, "", "low 4 bits of the scan id")),
+    detail::wrapping(detail::u("frame_index", 4, 4, 1, 0, 15, "",
+                               "low 4 bits of this frame's index in the scan")),
     detail::u("payload", 8, 56, 1, 0, 0, "",
               "7 bytes of the scan's bit stream: 12-bit range codes, LSB first; code c < 2048 "
               "is c mm (values < 20 are sensor error codes), c >= 2048 is 2048 + 2(c - 2048) mm"),
@@ -281,7 +310,7 @@ UGV_CAN_SIGNAL(payload);
 
 namespace scan_end {
 inline constexpr Signal kSignals[] = {
-    detail::u("scan_id", 0, 8, 1, 0, 255, "", "as in scan_begin"),
+    detail::wrapping(detail::u("scan_id", 0, 8, 1, 0, 255, "", "as in scan_begin")),
     detail::u("count", 8, 10, 1, 1, 769, "", "ranges in the scan"),
     detail::u("crc32", 24, 32, 1, 0, detail::kU32Max, "",
               "CRC-32 (IEEE 802.3) of the scan's bit stream, ceil(12 * count / 8) bytes"),
@@ -294,10 +323,14 @@ UGV_CAN_SIGNAL(crc32);
 // ── node status (one layout, three senders) ────────────────────────────────────────
 namespace node_status {
 inline constexpr Signal kSignals[] = {
-    detail::u("input_errors", 0, 16, 1, 0, 65535, "", "sensor input rejected (sentences, responses), wraps"),
-    detail::u("can_tx_dropped", 16, 16, 1, 0, 65535, "", "frames dropped by the transmit queue, wraps"),
-    detail::u("can_rx_lost", 32, 16, 1, 0, 65535, "", "received frames lost to a full receive ring, wraps"),
-    detail::u("slot_overruns", 48, 16, 1, 0, 65535, "", "slot releases over budget, all slots, wraps"),
+    detail::wrapping(detail::u("input_errors", 0, 16, 1, 0, 65535, "",
+                               "sensor input rejected (sentences, responses), wraps")),
+    detail::wrapping(detail::u("can_tx_dropped", 16, 16, 1, 0, 65535, "",
+                               "frames dropped by the transmit queue, wraps")),
+    detail::wrapping(detail::u("can_rx_lost", 32, 16, 1, 0, 65535, "",
+                               "received frames lost to a full receive ring, wraps")),
+    detail::wrapping(detail::u("slot_overruns", 48, 16, 1, 0, 65535, "",
+                               "slot releases over budget, all slots, wraps")),
 };
 UGV_CAN_SIGNAL(input_errors);
 UGV_CAN_SIGNAL(can_tx_dropped);
@@ -308,9 +341,12 @@ UGV_CAN_SIGNAL(slot_overruns);
 // ── master telemetry ───────────────────────────────────────────────────────────────
 namespace telemetry_pose {
 inline constexpr Signal kSignals[] = {
-    detail::s("x_m", 0, 24, 0.001, -8388.608, 8388.607, "m", "vehicle position X (true north) in NF"),
-    detail::s("y_m", 24, 24, 0.001, -8388.608, 8388.607, "m", "vehicle position Y (east) in NF"),
-    detail::u("heading_deg", 48, 16, 0.01, 0, 359.99, "deg", "vehicle heading, clockwise from true north"),
+    detail::saturating(detail::s("x_m", 0, 24, 0.001, -8388.608, 8388.607, "m",
+                                 "vehicle position X (true north) in NF")),
+    detail::saturating(detail::s("y_m", 24, 24, 0.001, -8388.608, 8388.607, "m",
+                                 "vehicle position Y (east) in NF")),
+    detail::cyclic(detail::u("heading_deg", 48, 16, 0.01, 0, 359.99, "deg",
+                             "vehicle heading, clockwise from true north")),
 };
 UGV_CAN_SIGNAL(x_m);
 UGV_CAN_SIGNAL(y_m);
@@ -319,8 +355,10 @@ UGV_CAN_SIGNAL(heading_deg);
 
 namespace telemetry_motion {
 inline constexpr Signal kSignals[] = {
-    detail::s("speed_mps", 0, 16, 0.001, -32.768, 32.767, "m/s", "vehicle speed, forward positive"),
-    detail::s("yaw_rate_dps", 16, 16, 0.01, -327.68, 327.67, "deg/s", "heading rate, clockwise positive"),
+    detail::saturating(detail::s("speed_mps", 0, 16, 0.001, -32.768, 32.767, "m/s",
+                                 "vehicle speed, forward positive")),
+    detail::saturating(detail::s("yaw_rate_dps", 16, 16, 0.01, -327.68, 327.67, "deg/s",
+                                 "heading rate, clockwise positive")),
     detail::u("pose_time_us", 32, 32, 1, 0, detail::kU32Max, "us", "master clock of the pose"),
 };
 UGV_CAN_SIGNAL(speed_mps);
@@ -331,8 +369,8 @@ UGV_CAN_SIGNAL(pose_time_us);
 namespace telemetry_target {
 inline constexpr ValueName kModes[] = {{0, "pursue"}, {1, "contour"}, {2, "escape"}, {3, "stopped"}};
 inline constexpr Signal kSignals[] = {
-    detail::s("vt_x_m", 0, 24, 0.001, -8388.608, 8388.607, "m", "virtual target X in NF"),
-    detail::s("vt_y_m", 24, 24, 0.001, -8388.608, 8388.607, "m", "virtual target Y in NF"),
+    detail::saturating(detail::s("vt_x_m", 0, 24, 0.001, -8388.608, 8388.607, "m", "virtual target X in NF")),
+    detail::saturating(detail::s("vt_y_m", 24, 24, 0.001, -8388.608, 8388.607, "m", "virtual target Y in NF")),
     detail::u("waypoint_index", 48, 8, 1, 0, 255, "", "waypoint the virtual target runs to"),
     detail::u("stop", 56, 1, 1, 0, 1, "", "stop flag raised (last waypoint reached or safety)"),
     detail::u("vt_waiting", 57, 1, 1, 0, 1, "", "virtual target waits on a waypoint"),
@@ -348,10 +386,12 @@ UGV_CAN_SIGNAL(guidance_mode);
 
 namespace telemetry_command {
 inline constexpr Signal kSignals[] = {
-    detail::u("cmd_heading_deg", 0, 16, 0.01, 0, 359.99, "deg", "commanded heading"),
-    detail::s("cmd_speed_mps", 16, 16, 0.001, -32.768, 32.767, "m/s", "commanded speed"),
-    detail::s("wheel_left_radps", 32, 16, 0.01, -327.68, 327.67, "rad/s", "commanded left sprocket speed"),
-    detail::s("wheel_right_radps", 48, 16, 0.01, -327.68, 327.67, "rad/s", "commanded right sprocket speed"),
+    detail::cyclic(detail::u("cmd_heading_deg", 0, 16, 0.01, 0, 359.99, "deg", "commanded heading")),
+    detail::saturating(detail::s("cmd_speed_mps", 16, 16, 0.001, -32.768, 32.767, "m/s", "commanded speed")),
+    detail::saturating(detail::s("wheel_left_radps", 32, 16, 0.01, -327.68, 327.67, "rad/s",
+                                 "commanded left sprocket speed")),
+    detail::saturating(detail::s("wheel_right_radps", 48, 16, 0.01, -327.68, 327.67, "rad/s",
+                                 "commanded right sprocket speed")),
 };
 UGV_CAN_SIGNAL(cmd_heading_deg);
 UGV_CAN_SIGNAL(cmd_speed_mps);
@@ -361,11 +401,12 @@ UGV_CAN_SIGNAL(wheel_right_radps);
 
 namespace telemetry_track {
 inline constexpr Signal kSignals[] = {
-    detail::u("track_id", 0, 8, 1, 0, 255, "", "obstacle track id"),
-    detail::s("centre_x_m", 8, 20, 0.01, -5242.88, 5242.87, "m", "obstacle centre X in NF"),
-    detail::s("centre_y_m", 28, 20, 0.01, -5242.88, 5242.87, "m", "obstacle centre Y in NF"),
-    detail::u("radius_m", 48, 12, 0.001, 0, 4.095, "m", "obstacle radius"),
-    detail::u("hits", 60, 4, 1, 0, 15, "", "observations of the track, saturating"),
+    detail::wrapping(detail::u("track_id", 0, 8, 1, 0, 255, "", "obstacle track id")),
+    detail::saturating(detail::s("centre_x_m", 8, 20, 0.01, -5242.88, 5242.87, "m", "obstacle centre X in NF")),
+    detail::saturating(detail::s("centre_y_m", 28, 20, 0.01, -5242.88, 5242.87, "m",
+                                 "obstacle centre Y in NF")),
+    detail::saturating(detail::u("radius_m", 48, 12, 0.001, 0, 4.095, "m", "obstacle radius")),
+    detail::saturating(detail::u("hits", 60, 4, 1, 0, 15, "", "observations of the track, saturating")),
 };
 UGV_CAN_SIGNAL(track_id);
 UGV_CAN_SIGNAL(centre_x_m);
@@ -377,10 +418,12 @@ UGV_CAN_SIGNAL(hits);
 namespace telemetry_slot {
 inline constexpr Signal kSignals[] = {
     detail::u("slot", 0, 8, 1, 0, 255, "", "slot index in the master's schedule"),
-    detail::u("max_us", 8, 16, 1, 0, 65535, "us", "longest release since start, saturating"),
-    detail::u("mean_us", 24, 16, 1, 0, 65535, "us", "mean release time since start, saturating"),
-    detail::u("overruns", 40, 16, 1, 0, 65535, "", "releases over budget, wraps"),
-    detail::u("slips", 56, 8, 1, 0, 255, "", "late releases, wraps"),
+    detail::saturating(detail::u("max_us", 8, 16, 1, 0, 65535, "us",
+                                 "longest release since start, saturating")),
+    detail::saturating(detail::u("mean_us", 24, 16, 1, 0, 65535, "us",
+                                 "mean release time since start, saturating")),
+    detail::wrapping(detail::u("overruns", 40, 16, 1, 0, 65535, "", "releases over budget, wraps")),
+    detail::wrapping(detail::u("slips", 56, 8, 1, 0, 255, "", "late releases, wraps")),
 };
 UGV_CAN_SIGNAL(slot);
 UGV_CAN_SIGNAL(max_us);
@@ -515,6 +558,12 @@ constexpr bool signal_ok(const Signal& sg, uint8_t dlc) {
   if (sg.length == 0 || sg.length > 63) return false;
   if (sg.start_bit + sg.length > dlc * 8) return false;
   if (!(sg.scale > 0)) return false;
+  // A counter wraps over its whole width; an angle's turn begins at 0.
+  if (sg.limit == Limit::wrap &&
+      (sg.is_signed || sg.scale != 1 || sg.offset != 0 || sg.min != 0 || sg.max != type_raw_max(sg))) {
+    return false;
+  }
+  if (sg.limit == Limit::cyclic && (sg.min != 0 || sg.offset != 0 || unchecked_range(sg))) return false;
   if (unchecked_range(sg)) return true;
   if (!(sg.min <= sg.max) || !whole_step(sg, sg.min) || !whole_step(sg, sg.max)) return false;
   const int64_t lo = round_to_int((sg.min - sg.offset) / sg.scale);
@@ -554,6 +603,6 @@ constexpr bool map_ok() {
 }  // namespace detail
 
 static_assert(detail::map_ok(),
-              "message map: id order, dlc, signal bounds, overlaps, ranges or names are wrong");
+              "message map: id order, dlc, signal bounds, overlaps, ranges, limits or names are wrong");
 
 }  // namespace ugv::can

@@ -1,19 +1,20 @@
 #include "machines/can/node_monitor.hpp"
 
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
 
 namespace ugv::can {
 
 void NodeMonitor::on_heartbeat(const CanFrame& frame) {
-  if (frame.dlc != message(id::compass_heartbeat).dlc) {
+  Heartbeat hb;
+  if (!decode(frame, hb).frame_ok()) {
     ++malformed_;
     return;
   }
-  const uint32_t node_us = static_cast<uint32_t>(unpack_raw(frame, heartbeat::node_time_us));
-  const uint8_t mode = static_cast<uint8_t>(unpack_raw(frame, heartbeat::mode));
-  const uint8_t seq = static_cast<uint8_t>(unpack_raw(frame, heartbeat::seq));
-  const uint32_t uptime = static_cast<uint32_t>(unpack_raw(frame, heartbeat::uptime_s));
+  const uint32_t node_us = hb.node_time_us;
+  const uint8_t mode = hb.mode;
+  const auto seq = static_cast<uint8_t>(hb.seq);
+  const uint32_t uptime = hb.uptime_s;
   const uint32_t sample = frame.time_us - node_us;
   if (heartbeats_ != 0) {
     // "starting" is sent by the first heartbeat after a (re)boot only; a smaller

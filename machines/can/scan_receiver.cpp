@@ -1,7 +1,7 @@
 #include "machines/can/scan_receiver.hpp"
 
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
 
 namespace ugv::can {
 
@@ -18,19 +18,19 @@ uint32_t ScanReceiver::scans_dropped() const {
 }
 
 bool ScanReceiver::begin_valid(const CanFrame& f) const {
-  if (f.dlc != message(id::scan_begin).dlc) return false;
-  const auto first = static_cast<uint16_t>(unpack_raw(f, scan_begin::first_step));
-  const auto last = static_cast<uint16_t>(unpack_raw(f, scan_begin::last_step));
-  const auto cluster = static_cast<uint8_t>(unpack_raw(f, scan_begin::cluster));
-  return well_formed(first, last, cluster, range_count(first, last, cluster));
+  ScanBegin b;
+  if (!decode(f, b).frame_ok()) return false;
+  return well_formed(b.first_step, b.last_step, b.cluster, range_count(b.first_step, b.last_step, b.cluster));
 }
 
 void ScanReceiver::open_scan(const CanFrame& f) {
-  scan_.scan_id = static_cast<uint8_t>(unpack_raw(f, scan_begin::scan_id));
-  scan_.start_time_us = static_cast<uint32_t>(unpack_raw(f, scan_begin::start_time_us));
-  scan_.first_step = static_cast<uint16_t>(unpack_raw(f, scan_begin::first_step));
-  scan_.last_step = static_cast<uint16_t>(unpack_raw(f, scan_begin::last_step));
-  scan_.cluster = static_cast<uint8_t>(unpack_raw(f, scan_begin::cluster));
+  ScanBegin b;
+  decode(f, b);  // begin_valid() took it
+  scan_.scan_id = static_cast<uint8_t>(b.scan_id);
+  scan_.start_time_us = b.start_time_us;
+  scan_.first_step = b.first_step;
+  scan_.last_step = b.last_step;
+  scan_.cluster = b.cluster;
   scan_.count = range_count(scan_.first_step, scan_.last_step, scan_.cluster);
   scan_.begin_rx_us = f.time_us;
   scan_.end_rx_us = 0;
@@ -135,17 +135,18 @@ void ScanReceiver::data(const CanFrame& f) {
 }
 
 void ScanReceiver::end(const CanFrame& f) {
-  if (f.dlc != kEndDlc) {
+  ScanEnd e;
+  if (!decode(f, e).frame_ok()) {
     drop_scan(ScanDrop::malformed);
     go(E::drop);
     return;
   }
-  if (unpack_raw(f, scan_end::scan_id) != scan_.scan_id) {
+  if (e.scan_id != scan_.scan_id) {
     drop_scan(ScanDrop::other_scan);
     go(E::drop);
     return;
   }
-  if (unpack_raw(f, scan_end::count) != scan_.count) {
+  if (e.count != scan_.count) {
     drop_scan(ScanDrop::wrong_count);
     go(E::drop);
     return;
@@ -155,7 +156,7 @@ void ScanReceiver::end(const CanFrame& f) {
     go(E::drop);
     return;
   }
-  if (static_cast<uint32_t>(unpack_raw(f, scan_end::crc32)) != crc32_final(crc_state_)) {
+  if (e.crc32 != crc32_final(crc_state_)) {
     drop_scan(ScanDrop::bad_crc);
     go(E::drop);
     return;

@@ -1,34 +1,10 @@
 #include "machines/can/scan_sender.hpp"
 
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
 #include "runtime/clock.hpp"
 
 namespace ugv::can {
-namespace {
-
-// The begin and end frames are put together as one 64-bit word, signal k at
-// its start bit (the message map's layout, checked here at compile time),
-// instead of pack_raw()'s walk over each field a bit at a time.
-template <const Signal& S>
-constexpr uint64_t field(uint32_t raw) {
-  static_assert(S.order == ByteOrder::intel && !S.is_signed && S.length <= 32 && S.start_bit + S.length <= 64);
-  constexpr uint32_t kMask = S.length == 32 ? 0xFFFFFFFFu : (1u << S.length) - 1u;
-  return uint64_t{raw & kMask} << S.start_bit;
-}
-
-void put_word(CanFrame& f, uint64_t word) {
-  const auto lo = static_cast<uint32_t>(word);
-  const auto hi = static_cast<uint32_t>(word >> 32);
-  for (uint8_t i = 0; i < 4; ++i) {
-    f.data[i] = static_cast<uint8_t>(lo >> (8 * i));
-    f.data[4 + i] = static_cast<uint8_t>(hi >> (8 * i));
-  }
-  for (uint8_t i = f.dlc; i < kMaxDlc; ++i) f.data[i] = 0;  // bytes past dlc stay zero
-}
-
-}  // namespace
-
 // Two codes fill three stream bytes (code i in bits 12i … 12i+11): each pair
 // is put together with constant shifts, no read-modify-write of the stream.
 void ScanSender::pack(uint16_t end) {
@@ -129,9 +105,12 @@ void ScanSender::send_begin() {
   pending_ = false;
   // submit() took only well-formed scans: every field is inside its signal's range.
   CanFrame f = make_frame(message(id::scan_begin), rt::clock_us());
-  put_word(f, field<scan_begin::scan_id>(id_) | field<scan_begin::start_time_us>(start_time_us_) |
-                  field<scan_begin::first_step>(first_step_) | field<scan_begin::last_step>(last_step_) |
-                  field<scan_begin::cluster>(cluster_));
+  encode(ScanBegin{.scan_id = id_,
+                   .start_time_us = start_time_us_,
+                   .first_step = first_step_,
+                   .last_step = last_step_,
+                   .cluster = cluster_},
+         f);
   queue(f);
   last_progress_tick_ = current_release().tick;
 }
@@ -185,8 +164,7 @@ bool ScanSender::all_data_queued() { return next_frame_ == frames_ && room(); }
 
 void ScanSender::send_end() {
   CanFrame f = make_frame(message(id::scan_end), rt::clock_us());
-  put_word(f, field<scan_end::scan_id>(id_) | field<scan_end::count>(count_) |
-                  field<scan_end::crc32>(crc32_final(crc_)));
+  encode(ScanEnd{.scan_id = id_, .count = count_, .crc32 = crc32_final(crc_)}, f);
   queue(f);
   ++sent_;
 }

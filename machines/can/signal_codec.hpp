@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "machines/can/can_frame.hpp"
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
 
 namespace ugv::can {
@@ -122,14 +123,5 @@ constexpr double physical(const Signal& sg, int64_t raw) {
   return static_cast<double>(raw) * sg.scale + sg.offset;
 }
 constexpr double unpack(const CanFrame& f, const Signal& sg) { return physical(sg, unpack_raw(f, sg)); }
-
-// An empty frame of message `m`: its id and length, all signals zero.
-constexpr CanFrame make_frame(const Message& m, uint32_t time_us = 0) {
-  CanFrame f;
-  f.id = m.id;
-  f.dlc = m.dlc;
-  f.time_us = time_us;
-  return f;
-}
 
 }  // namespace ugv::can

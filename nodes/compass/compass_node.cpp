@@ -2,8 +2,8 @@
 
 #include <new>
 
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
 #include "machines/nmea/nmea_parser.hpp"
 
 namespace ugv::nodes::compass {
@@ -63,20 +63,11 @@ void on_sentence(void*, const nmea::Event& event) {
   } else {
     return;  // a GPS sentence on the compass line: not ours to send
   }
-  // 0.01° steps in [0, 36000): 359.996° rounds to 360.00, which is sent as 0.00.
-  // The heading lies in [0, 360]: 32 bits hold the steps (a 64-bit remainder is
-  // a library call on the Cortex-M3).
-  int32_t raw = static_cast<int32_t>(can::detail::round_to_int(heading * 100.0)) % 36000;
-  if (raw < 0) raw += 36000;
+  // 359.996° rounds to 360.00°, which the map's cyclic heading sends as 0.00°.
   can::CanFrame f;
   f.id = can::id::compass_heading;
-  constexpr uint8_t kDlc = can::message(can::id::compass_heading).dlc;
-  namespace ch = can::compass_heading;
-  f.dlc = kDlc;
   f.time_us = s.rx_tick * kTickUs;
-  put<ch::heading_deg.start_bit, ch::heading_deg.length>(f, static_cast<uint64_t>(raw));
-  put<ch::sample_time_us.start_bit, ch::sample_time_us.length>(f, f.time_us);
-  put<ch::source.start_bit, ch::source.length>(f, source);
+  can::encode(can::CompassHeading{.heading_deg = heading, .sample_time_us = f.time_us, .source = source}, f);
   can_tx.send(f);
   ++g_headings;
 }

@@ -2,6 +2,7 @@
 
 #include <new>
 
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
 #include "machines/can/scan_codec.hpp"
 #include "machines/can/scan_sender.hpp"
@@ -65,76 +66,60 @@ uint32_t g_velocities = 0;
 uint32_t g_scans_submitted = 0;
 uint32_t g_scans_refused = 0;
 
-// Degrees in 0.01° steps in [0, 36000): 360.00 is sent as 0.00. The parser
-// bounds the course to [0, 360], so 32-bit arithmetic holds the steps (a 64-bit
-// remainder is a library call on the Cortex-M3).
-uint32_t centidegrees(double deg) {
-  int32_t raw = static_cast<int32_t>(can::detail::round_to_int(deg * 100.0)) % 36000;
-  if (raw < 0) raw += 36000;
-  return static_cast<uint32_t>(raw);
-}
-
 template <uint16_t Id>
 can::CanFrame frame(uint32_t time_us) {
-  constexpr uint8_t kDlc = can::message(Id).dlc;
   can::CanFrame f;
   f.id = Id;
-  f.dlc = kDlc;
   f.time_us = time_us;
   return f;
 }
 
-// Rounds value · steps_per_unit (the reciprocal of the signal's step: 1e7, 100,
-// 10 are exact doubles, and a product costs the soft-float library a fraction
-// of a quotient) to the nearest integer and clips it to [lo, hi] (the signal's
-// range, from the message map at compile time).
-int64_t quantise(double value, double steps_per_unit, int64_t lo, int64_t hi) {
-  const int64_t raw = can::detail::round_to_int(value * steps_per_unit);
-  return raw < lo ? lo : (raw > hi ? hi : raw);
-}
+inline constexpr double kMpsPerKnot = 1852.0 / 3600.0;
 
-#define UGV_SIG(ns, name) ns::name.start_bit, ns::name.length
-
+// The map says what becomes of a value outside its signal's range: the
+// position, the status's values and the speed saturate, the course is taken
+// modulo 360° (360.00° is sent as 0.00°), the fix counter wraps.
 void send_gga(const nmea::Gga& g, uint32_t sample_us) {
   const uint8_t seq = g_fix_seq;
   g_fix_seq = static_cast<uint8_t>((g_fix_seq + 1) & 31u);
-  // Position only with a fix: without one the receiver has nothing to pair.
-  namespace gp = can::gps_position;
-  namespace gt = can::gps_time;
-  namespace gs = can::gps_status;
-  // Position only with a fix (the parser checked the degrees' ranges).
+  // Position only with a fix: without one the receiver has nothing to pair
+  // (the parser checked the degrees' ranges).
   if (g.has_position) {
     can::CanFrame p = frame<can::id::gps_position>(sample_us);
-    put<UGV_SIG(gp, latitude_deg)>(p, static_cast<uint64_t>(quantise(g.lat_deg, 1e7, -900000000, 900000000)));
-    put<UGV_SIG(gp, longitude_deg)>(p, static_cast<uint64_t>(quantise(g.lon_deg, 1e7, -1800000000, 1800000000)));
-    put<UGV_SIG(gp, fix_parity)>(p, seq & 1u);
+    can::encode(can::GpsPosition{.latitude_deg = g.lat_deg,
+                                 .fix_parity = static_cast<uint8_t>(seq & 1u),
+                                 .longitude_deg = g.lon_deg},
+                p);
     can_tx.send(p);
   }
   can::CanFrame t = frame<can::id::gps_time>(sample_us);
-  put<UGV_SIG(gt, sample_time_us)>(t, sample_us);
-  put<UGV_SIG(gt, utc_time_s)>(t, g.has_time ? g.utc_ms : 0);
-  put<UGV_SIG(gt, fix_seq)>(t, seq);
+  can::encode(can::GpsTime{.sample_time_us = sample_us,
+                           .utc_time_s = g.has_time ? g.utc_ms * 0.001 : 0.0,
+                           .fix_seq = seq},
+              t);
   can_tx.send(t);
-  // Status is sent with or without a fix: quality 0 is what tells the master so.
+  // Status is sent with or without a fix: quality 0 is what tells the master so
+  // (a quality beyond the map's is refused, and so sent as 0 too).
   can::CanFrame s = frame<can::id::gps_status>(sample_us);
-  put<UGV_SIG(gs, quality)>(s, g.quality <= 8 ? g.quality : 0);
-  put<UGV_SIG(gs, satellites)>(s, g.has_satellites ? (g.satellites > 63 ? 63 : g.satellites) : 0);
-  put<UGV_SIG(gs, hdop)>(s, static_cast<uint64_t>(g.has_hdop ? quantise(g.hdop, 100.0, 0, 16383) : 0));
-  put<UGV_SIG(gs, diff_age_s)>(s, static_cast<uint64_t>(g.has_diff_age ? quantise(g.diff_age_s, 10.0, 0, 4095) : 0));
-  put<UGV_SIG(gs, altitude_m)>(s, static_cast<uint64_t>(g.has_altitude ? quantise(g.altitude_m, 10.0, -10000, 180000) : 0));
-  put<UGV_SIG(gs, fix_seq)>(s, seq);
+  can::encode(can::GpsStatus{.quality = g.quality,
+                             .satellites = g.has_satellites ? g.satellites : 0u,
+                             .hdop = g.has_hdop ? g.hdop : 0.0,
+                             .diff_age_s = g.has_diff_age ? g.diff_age_s : 0.0,
+                             .altitude_m = g.has_altitude ? g.altitude_m : 0.0,
+                             .fix_seq = seq},
+              s);
   can_tx.send(s);
   ++g_fixes;
 }
 
 void send_rmc(const nmea::Rmc& r, uint32_t sample_us) {
   if (!r.fix() || !r.has_speed) return;  // no valid motion to report
-  namespace gv = can::gps_velocity;
   can::CanFrame v = frame<can::id::gps_velocity>(sample_us);
-  put<UGV_SIG(gv, speed_mps)>(v, static_cast<uint64_t>(quantise(r.speed_kn, 185200.0 / 3600.0, 0, 65535)));
   // Course is undefined at rest; some receivers leave it empty: sent as 0.
-  put<UGV_SIG(gv, course_deg)>(v, static_cast<uint64_t>(r.has_course ? centidegrees(r.course_deg) : 0));
-  put<UGV_SIG(gv, sample_time_us)>(v, sample_us);
+  can::encode(can::GpsVelocity{.speed_mps = r.speed_kn * kMpsPerKnot,
+                               .course_deg = r.has_course ? r.course_deg : 0.0,
+                               .sample_time_us = sample_us},
+              v);
   can_tx.send(v);
   ++g_velocities;
 }

@@ -1,20 +1,28 @@
 #include "nodes/master/gps_input.hpp"
 
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
 
 namespace ugv::nodes::master {
 
+// The frames are read as they come: their lengths are not checked (a short
+// frame decodes as zeros past its end; the fix_seq pairing drops what does not
+// belong to one fix).
 void GpsInput::on_frame(const can::CanFrame& f) {
   switch (f.id) {
-    case can::id::gps_position:
+    case can::id::gps_position: {
+      can::GpsPosition p;
+      can::decode(f, p);
       have_position_ = true;
-      position_parity_ = can::unpack_raw(f, can::gps_position::fix_parity) != 0;
-      lat_deg_ = can::unpack(f, can::gps_position::latitude_deg);
-      lon_deg_ = can::unpack(f, can::gps_position::longitude_deg);
+      position_parity_ = p.fix_parity != 0;
+      lat_deg_ = p.latitude_deg;
+      lon_deg_ = p.longitude_deg;
       break;
+    }
     case can::id::gps_time: {
-      const uint8_t seq = static_cast<uint8_t>(can::unpack_raw(f, can::gps_time::fix_seq));
+      can::GpsTime t;
+      can::decode(f, t);
+      const auto seq = static_cast<uint8_t>(t.fix_seq);
       time_has_position_ = have_position_ && position_parity_ == ((seq & 1u) != 0);
       time_unpaired_ = have_position_ && !time_has_position_;
       if (time_unpaired_) ++counters_.unpaired;
@@ -23,17 +31,19 @@ void GpsInput::on_frame(const can::CanFrame& f) {
       have_position_ = false;
       have_time_ = true;
       fix_seq_ = seq;
-      sample_us_ = static_cast<uint32_t>(can::unpack_raw(f, can::gps_time::sample_time_us));
+      sample_us_ = t.sample_time_us;
       break;
     }
     case can::id::gps_status: {
-      const uint8_t seq = static_cast<uint8_t>(can::unpack_raw(f, can::gps_status::fix_seq));
+      can::GpsStatus s;
+      can::decode(f, s);
+      const auto seq = static_cast<uint8_t>(s.fix_seq);
       if (!have_time_ || seq != fix_seq_) {
         ++counters_.unpaired;
         break;
       }
       have_time_ = false;
-      complete(static_cast<uint8_t>(can::unpack_raw(f, can::gps_status::quality)));
+      complete(s.quality);
       break;
     }
     default:

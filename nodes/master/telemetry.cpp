@@ -1,14 +1,12 @@
 #include "nodes/master/telemetry.hpp"
 
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
 
 namespace ugv::nodes::master {
 namespace {
 
 constexpr double kRadToDeg = 57.295779513082320876798;
-
-uint64_t saturate_u16(uint32_t v) { return v > 0xFFFFu ? 0xFFFFu : v; }
 
 }  // namespace
 
@@ -29,45 +27,43 @@ void Telemetry::on_release() {
 void Telemetry::report(uint32_t tick, const dead_reckoning::Pose& pose) {
   using namespace can;
   const uint32_t now_us = tick * ports_.tick_us;
-  // Values outside a signal's range are sent at its limit (pack_saturated): a
-  // report must go out even when a value is wild, and the limit says so.
+  // Values outside a signal's range are sent at its limit (the map's telemetry
+  // signals saturate): a report must go out even when a value is wild, and the
+  // limit says so. Headings are taken modulo 360°, counters wrap.
   CanFrame p = make_frame(message(id::telemetry_pose), now_us);
-  pack_saturated(p, telemetry_pose::x_m, pose.x_m);
-  pack_saturated(p, telemetry_pose::y_m, pose.y_m);
-  pack_cyclic(p, telemetry_pose::heading_deg, pose.heading_rad * kRadToDeg, 360.0);
+  encode(TelemetryPose{.x_m = pose.x_m, .y_m = pose.y_m, .heading_deg = pose.heading_rad * kRadToDeg}, p);
   send(p);
   CanFrame m = make_frame(message(id::telemetry_motion), now_us);
-  pack_saturated(m, telemetry_motion::speed_mps, pose.speed_mps);
-  pack_saturated(m, telemetry_motion::yaw_rate_dps, pose.yaw_rate_radps * kRadToDeg);
-  pack_raw(m, telemetry_motion::pose_time_us, static_cast<int64_t>(pose.tick * ports_.tick_us));
+  encode(TelemetryMotion{.speed_mps = pose.speed_mps,
+                         .yaw_rate_dps = pose.yaw_rate_radps * kRadToDeg,
+                         .pose_time_us = pose.tick * ports_.tick_us},
+         m);
   send(m);
   if (ports_.nav != nullptr) {
     const NavReport& nav = ports_.nav->read(tick).value;
     CanFrame t = make_frame(message(id::telemetry_target), now_us);
-    pack_saturated(t, telemetry_target::vt_x_m, nav.vt_x_m);
-    pack_saturated(t, telemetry_target::vt_y_m, nav.vt_y_m);
-    pack_raw(t, telemetry_target::waypoint_index, nav.waypoint_index);
-    pack_raw(t, telemetry_target::stop, nav.stop ? 1 : 0);
-    pack_raw(t, telemetry_target::vt_waiting, nav.vt_waiting ? 1 : 0);
-    pack_raw(t, telemetry_target::guidance_mode, nav.guidance_mode);
+    encode(TelemetryTarget{.vt_x_m = nav.vt_x_m,
+                           .vt_y_m = nav.vt_y_m,
+                           .waypoint_index = nav.waypoint_index,
+                           .stop = nav.stop,
+                           .vt_waiting = nav.vt_waiting,
+                           .guidance_mode = nav.guidance_mode},
+           t);
     send(t);
-    CanFrame c = make_frame(message(id::telemetry_command), now_us);
-    pack_cyclic(c, telemetry_command::cmd_heading_deg, nav.cmd_heading_rad * kRadToDeg, 360.0);
-    pack_saturated(c, telemetry_command::cmd_speed_mps, nav.cmd_speed_mps);
+    TelemetryCommand command{.cmd_heading_deg = nav.cmd_heading_rad * kRadToDeg, .cmd_speed_mps = nav.cmd_speed_mps};
     if (ports_.control != nullptr) {
       const ControlReport& ctl = ports_.control->read(tick).value;
-      pack_saturated(c, telemetry_command::wheel_left_radps, ctl.left_radps);
-      pack_saturated(c, telemetry_command::wheel_right_radps, ctl.right_radps);
+      command.wheel_left_radps = ctl.left_radps;
+      command.wheel_right_radps = ctl.right_radps;
     }
+    CanFrame c = make_frame(message(id::telemetry_command), now_us);
+    encode(command, c);
     send(c);
     for (uint8_t i = 0; i < nav.track_count && i < kReportTracks; ++i) {
       const TrackSummary& tr = nav.tracks[i];
       CanFrame f = make_frame(message(id::telemetry_track), now_us);
-      pack_raw(f, telemetry_track::track_id, tr.id & 0xFFu);
-      pack_saturated(f, telemetry_track::centre_x_m, tr.x_m);
-      pack_saturated(f, telemetry_track::centre_y_m, tr.y_m);
-      pack_saturated(f, telemetry_track::radius_m, tr.r_m);
-      pack_raw(f, telemetry_track::hits, tr.hits > 15 ? 15 : tr.hits);
+      encode(TelemetryTrack{.track_id = tr.id, .centre_x_m = tr.x_m, .centre_y_m = tr.y_m, .radius_m = tr.r_m, .hits = tr.hits},
+             f);
       send(f);
     }
   }
@@ -75,12 +71,10 @@ void Telemetry::report(uint32_t tick, const dead_reckoning::Pose& pose) {
     for (uint8_t i = 0; i < ports_.schedule->slot_count(); ++i) {
       const rt::SlotStats& s = ports_.schedule->stats(i);
       CanFrame f = make_frame(message(id::telemetry_slot), now_us);
-      pack_raw(f, telemetry_slot::slot, i);
-      pack_raw(f, telemetry_slot::max_us, static_cast<int64_t>(saturate_u16(s.max_us)));
-      const uint64_t mean = s.runs == 0 ? 0 : s.total_us / s.runs;
-      pack_raw(f, telemetry_slot::mean_us, static_cast<int64_t>(mean > 0xFFFFu ? 0xFFFFu : mean));
-      pack_raw(f, telemetry_slot::overruns, s.overruns & 0xFFFFu);
-      pack_raw(f, telemetry_slot::slips, s.slips & 0xFFu);
+      // A mean is at most the longest release: 32 bits hold it.
+      const auto mean = static_cast<uint32_t>(s.runs == 0 ? 0 : s.total_us / s.runs);
+      encode(TelemetrySlot{.slot = i, .max_us = s.max_us, .mean_us = mean, .overruns = s.overruns, .slips = s.slips},
+             f);
       send(f);
     }
   }
