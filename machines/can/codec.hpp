@@ -207,9 +207,10 @@ constexpr CodecResult result_of(Quantised q) { return static_cast<CodecResult>(q
 constexpr int32_t raw_of(Quantised q) { return static_cast<int32_t>(static_cast<uint32_t>(q)); }
 
 // The raw value of a physical one: the nearest whole number of steps, or the
-// limit it passed (below_min, above_max: with that limit as the raw value, for a
-// signal that saturates), or not_finite with raw 0. The signal's constants are arguments: one copy in an
-// image serves every scaled signal (the map's scaled signals have 32-bit ranges).
+// limit it passed (below_min, above_max, with that limit as the raw value for a
+// signal that saturates), or not_finite with raw 0. The signal's constants are
+// arguments: one copy in an image serves every scaled signal (the map's scaled
+// signals have 32-bit ranges).
 constexpr Quantised quantise(double value, double steps_per_unit, int32_t lo, int32_t hi) {
   const double steps = value * steps_per_unit;
   const uint32_t e = exponent(steps);
@@ -258,6 +259,7 @@ constexpr Quantised quantise(double value) {
 template <const Signal& S, class T>
 constexpr CodecResult encode_signal(T value, uint64_t& word) {
   static_assert(field_fits<T>(S), "field type does not fit its signal (double if scaled, else an integer)");
+  static_assert(S.limit != Limit::cyclic || !integral(S), "a cyclic signal must be scaled (an angle in steps)");
   if constexpr (std::is_floating_point_v<T>) {
     const Quantised q = quantise<S>(value);
     const CodecResult r = result_of(q);

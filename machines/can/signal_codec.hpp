@@ -1,11 +1,14 @@
 #pragma once
-// Putting signals of the message map into frames and taking them out.
+// One signal of the message map at a time, its position and range read from the
+// Signal at run time and its bits walked one by one. Frames are encoded and
+// decoded whole with machines/can/codec.hpp, generated from the map at compile
+// time; this slower, independent walk is what the codec's tests read its frames
+// back with, and what tests build odd frames with.
 //
-// Raw functions work on integers only (no floating point on the hot paths of the
-// sensor nodes); the physical ones scale, round to the nearest step and check the
-// range of the message map. A value that does not fit is refused and the frame is
-// left as it was — a sender never puts a wrapped or clipped number on the bus by
-// accident; pack_saturated() clips on purpose and says so.
+// Raw functions work on integers only; the physical ones scale (dividing by the
+// step), round to the nearest step and check the range of the message map. A
+// value that does not fit is refused and the frame is left as it was;
+// pack_saturated() clips on purpose and says so.
 #include <cstdint>
 
 #include "machines/can/can_frame.hpp"

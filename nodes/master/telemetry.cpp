@@ -62,7 +62,11 @@ void Telemetry::report(uint32_t tick, const dead_reckoning::Pose& pose) {
     for (uint8_t i = 0; i < nav.track_count && i < kReportTracks; ++i) {
       const TrackSummary& tr = nav.tracks[i];
       CanFrame f = make_frame(message(id::telemetry_track), now_us);
-      encode(TelemetryTrack{.track_id = tr.id, .centre_x_m = tr.x_m, .centre_y_m = tr.y_m, .radius_m = tr.r_m, .hits = tr.hits},
+      encode(TelemetryTrack{.track_id = tr.id,
+                            .centre_x_m = tr.x_m,
+                            .centre_y_m = tr.y_m,
+                            .radius_m = tr.r_m,
+                            .hits = tr.hits},
              f);
       send(f);
     }

@@ -122,7 +122,9 @@ void check_case(const Message& m, T value, Expected e, const std::string& what) 
   f.data[0] = 0xA5;  // encode() writes the whole payload
   const CodecStatus st = encode(x, f);
   EXPECT_EQ(result_name(st.result), std::string(result_name(e.result))) << where(m, sg, what);
-  if (!st.ok()) EXPECT_EQ(st.signal, I) << where(m, sg, what);
+  if (!st.ok()) {
+    EXPECT_EQ(st.signal, I) << where(m, sg, what);
+  }
   EXPECT_EQ(f.dlc, m.dlc);
   EXPECT_EQ(unpack_raw(f, sg), e.raw) << where(m, sg, what);
   expect_others_kept(m, f, ref, static_cast<uint8_t>(I), what);
@@ -131,7 +133,9 @@ void check_case(const Message& m, T value, Expected e, const std::string& what) 
   const CodecStatus ds = decode(f, y);
   const CodecResult want = decoded_result(sg, e.raw);
   EXPECT_EQ(result_name(ds.result), std::string(result_name(want))) << where(m, sg, what) << " decoded";
-  if (want != CodecResult::ok) EXPECT_EQ(ds.signal, I);
+  if (want != CodecResult::ok) {
+    EXPECT_EQ(ds.signal, I) << where(m, sg, what);
+  }
   const auto got = std::get<I>(y.fields());
   if constexpr (std::is_floating_point_v<T>) {
     EXPECT_EQ(got, static_cast<double>(e.raw) * sg.scale) << where(m, sg, what);
@@ -193,7 +197,8 @@ void check_signal(const Message& m) {
     }
     if constexpr (!std::is_same_v<T, bool>) {
       constexpr T kTop = std::numeric_limits<T>::max();
-      check_case<X, I>(m, kTop, expected_for(sg, static_cast<int64_t>(kTop)), "the field type's highest");
+      const int64_t top = std::in_range<int64_t>(kTop) ? static_cast<int64_t>(kTop) : INT64_MAX;  // beyond either way
+      check_case<X, I>(m, kTop, expected_for(sg, top), "the field type's highest");
     }
   }
   // decode() of every raw value at the width's edges, put there bit by bit.

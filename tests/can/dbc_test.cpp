@@ -88,13 +88,23 @@ std::string render_dbc() {
   }
   o << "BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 65535;\n";
   o << "BA_DEF_ BO_ \"GenMsgSendType\" ENUM \"Cyclic\",\"Event\";\n";
+  o << "BA_DEF_ SG_ \"UgvLimit\" ENUM \"refuse\",\"saturate\",\"wrap\",\"cyclic\";\n";
   o << "BA_DEF_DEF_ \"GenMsgCycleTime\" 0;\n";
   o << "BA_DEF_DEF_ \"GenMsgSendType\" \"Cyclic\";\n";
+  o << "BA_DEF_DEF_ \"UgvLimit\" \"refuse\";\n";
   for (const Message& m : kMessages) {
     if (m.period_ms != 0) {
       o << "BA_ \"GenMsgCycleTime\" BO_ " << m.id << ' ' << m.period_ms << ";\n";
     } else {
       o << "BA_ \"GenMsgSendType\" BO_ " << m.id << " 1;\n";
+    }
+  }
+  // What a sender does with a value beyond the signal's range (Limit).
+  for (const Message& m : kMessages) {
+    for (uint8_t i = 0; i < m.signal_count; ++i) {
+      const Signal& s = m.signals[i];
+      if (s.limit == Limit::refuse) continue;
+      o << "BA_ \"UgvLimit\" SG_ " << m.id << ' ' << s.name << ' ' << int{static_cast<uint8_t>(s.limit)} << ";\n";
     }
   }
   for (const Message& m : kMessages) {
@@ -115,6 +125,19 @@ std::string hex_id(uint16_t id) {
   return buf;
 }
 
+const char* limit_name(Limit l) {
+  switch (l) {
+    case Limit::saturate:
+      return "saturates";
+    case Limit::wrap:
+      return "wraps";
+    case Limit::cyclic:
+      return "modulo one turn";
+    default:
+      return "refused";
+  }
+}
+
 std::string render_markdown() {
   std::ostringstream o;
   o << "# CAN message map\n\n";
@@ -122,7 +145,11 @@ std::string render_markdown() {
        "The source is `machines/can/message_map.hpp`; `docs/ugv.dbc` has the same content "
        "for CAN tools, and `tests/can/dbc_test.cpp` checks both against the table "
        "(this page is rendered from it). Signals are little-endian (Intel); "
-       "physical = raw × scale + offset. Lower id wins arbitration.\n\n";
+       "physical = raw × scale + offset. Lower id wins arbitration. A value beyond a "
+       "signal's range is, as the signal says: refused (sent as 0, and the sender's encoder "
+       "names the signal), saturated at the limit, wrapped (counters: the low bits) or taken "
+       "modulo one turn (angles: 360.00° is sent as 0.00°); `machines/can/codec.hpp` "
+       "encodes and decodes every message from the table.\n\n";
   o << "| id | message | sender | period | DLC | bits unstuffed | bits worst case |\n";
   o << "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const Message& m : kMessages) {
@@ -167,14 +194,14 @@ std::string render_markdown() {
                                   : std::regex_replace(receivers(m.receivers), std::regex(","), ", ")) << ", "
       << (m.period_ms == 0 ? std::string("on events") : "every " + std::to_string(m.period_ms) + " ms")
       << ", " << int{m.dlc} << " bytes.\n\n";
-    o << "| signal | bits | type | scale | range | unit | meaning |\n";
-    o << "| --- | --- | --- | --- | --- | --- | --- |\n";
+    o << "| signal | bits | type | scale | range | beyond range | unit | meaning |\n";
+    o << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (uint8_t i = 0; i < m.signal_count; ++i) {
       const Signal& s = m.signals[i];
       o << "| " << s.name << " | " << int{s.start_bit} << "…" << (s.start_bit + s.length - 1) << " | "
         << (s.is_signed ? "int" : "uint") << int{s.length} << " | " << number(s.scale) << " | "
         << (s.min == 0 && s.max == 0 ? std::string("raw") : number(s.min) + " … " + number(s.max)) << " | "
-        << s.unit << " | " << s.comment;
+        << limit_name(s.limit) << " | " << s.unit << " | " << s.comment;
       if (s.value_count != 0) {
         o << " (";
         for (uint8_t v = 0; v < s.value_count; ++v) {
@@ -197,6 +224,7 @@ struct DbcSignal {
   double scale = 0, offset = 0, min = 0, max = 0;
   std::string unit, receivers, comment;
   std::vector<std::pair<long long, std::string>> values;
+  int limit = 0;  // UgvLimit: 0 refuse (the default)
 };
 struct DbcMessage {
   long id = -1;
@@ -256,7 +284,7 @@ Dbc parse_dbc(const std::string& text) {
       msg.sender = m[4];
       dbc.order.push_back(id);
       current = &msg;
-    } else if (line.find("SG_") != std::string::npos && line.rfind("CM_", 0) != 0) {
+    } else if (line.find("SG_") != std::string::npos && line.rfind("CM_", 0) != 0 && line.rfind("BA_", 0) != 0) {
       if (!std::regex_match(line, m, sg)) {
         dbc.errors.push_back("unreadable SG_ line: " + line);
         continue;
@@ -300,6 +328,7 @@ Dbc parse_dbc(const std::string& text) {
   const std::regex cm_sg(R"(^\s*CM_\s+SG_\s+(\d+)\s+(\w+)\s+\"([^\"]*)\"\s*$)");
   const std::regex ba_cycle(R"(^\s*BA_\s+\"GenMsgCycleTime\"\s+BO_\s+(\d+)\s+(\d+)\s*$)");
   const std::regex ba_send(R"(^\s*BA_\s+\"GenMsgSendType\"\s+BO_\s+(\d+)\s+(\d+)\s*$)");
+  const std::regex ba_limit(R"(^\s*BA_\s+\"UgvLimit\"\s+SG_\s+(\d+)\s+(\w+)\s+(\d+)\s*$)");
   const std::regex val(R"(^\s*VAL_\s+(\d+)\s+(\w+)((?:\s+-?\d+\s+\"[^\"]*\")*)\s*$)");
   const std::regex val_item(R"((-?\d+)\s+\"([^\"]*)\")");
   for (const std::string& st : stmts) {
@@ -326,6 +355,14 @@ Dbc parse_dbc(const std::string& text) {
       if (auto* msg = message_of(m[1])) msg->cycle_ms = std::stol(m[2]);
     } else if (std::regex_match(st, m, ba_send)) {
       if (auto* msg = message_of(m[1])) msg->send_type = std::stoi(m[2]);
+    } else if (std::regex_match(st, m, ba_limit)) {
+      if (auto* msg = message_of(m[1])) {
+        if (auto* s = msg->find(m[2])) {
+          s->limit = std::stoi(m[3]);
+        } else {
+          dbc.errors.push_back("limit of unknown signal: " + st);
+        }
+      }
     } else if (std::regex_match(st, m, val)) {
       if (auto* msg = message_of(m[1])) {
         if (auto* s = msg->find(m[2])) {
@@ -396,6 +433,7 @@ std::vector<std::string> differences(Dbc& dbc) {
       if (t.unit != s.unit) d.push_back(at + "unit");
       if (t.receivers != receivers(m.receivers)) d.push_back(at + "receivers");
       if (t.comment != s.comment) d.push_back(at + "comment");
+      if (t.limit != static_cast<int>(s.limit)) d.push_back(at + "limit");
       if (t.values.size() != s.value_count) {
         d.push_back(at + "value table size");
       } else {
@@ -447,6 +485,7 @@ TEST(CanDbc, ParserSeesEveryKindOfDifference) {
       {"BA_ \"GenMsgCycleTime\" BO_ 256 20;", "BA_ \"GenMsgCycleTime\" BO_ 256 25;"},     // period
       {"4 \"rtk_fixed\"", "4 \"rtk_fix\""},                                               // value name
       {"\"m/s\" master", "\"km/h\" master"},                                              // unit
+      {"BA_ \"UgvLimit\" SG_ 16 uptime_s 1;", "BA_ \"UgvLimit\" SG_ 16 uptime_s 2;"},     // limit
   };
   for (const Edit& e : edits) {
     std::string bad = good;
