@@ -1,14 +1,18 @@
 #pragma once
-// Putting signals of the message map into frames and taking them out.
+// One signal of the message map at a time, its position and range read from the
+// Signal at run time and its bits walked one by one. Frames are encoded and
+// decoded whole with machines/can/codec.hpp, generated from the map at compile
+// time; this slower, independent walk is what the codec's tests read its frames
+// back with, and what tests build odd frames with.
 //
-// Raw functions work on integers only (no floating point on the hot paths of the
-// sensor nodes); the physical ones scale, round to the nearest step and check the
-// range of the message map. A value that does not fit is refused and the frame is
-// left as it was — a sender never puts a wrapped or clipped number on the bus by
-// accident; pack_saturated() clips on purpose and says so.
+// Raw functions work on integers only; the physical ones scale (dividing by the
+// step), round to the nearest step and check the range of the message map. A
+// value that does not fit is refused and the frame is left as it was;
+// pack_saturated() clips on purpose and says so.
 #include <cstdint>
 
 #include "machines/can/can_frame.hpp"
+#include "machines/can/codec.hpp"
 #include "machines/can/message_map.hpp"
 
 namespace ugv::can {
@@ -122,14 +126,5 @@ constexpr double physical(const Signal& sg, int64_t raw) {
   return static_cast<double>(raw) * sg.scale + sg.offset;
 }
 constexpr double unpack(const CanFrame& f, const Signal& sg) { return physical(sg, unpack_raw(f, sg)); }
-
-// An empty frame of message `m`: its id and length, all signals zero.
-constexpr CanFrame make_frame(const Message& m, uint32_t time_us = 0) {
-  CanFrame f;
-  f.id = m.id;
-  f.dlc = m.dlc;
-  f.time_us = time_us;
-  return f;
-}
 
 }  // namespace ugv::can

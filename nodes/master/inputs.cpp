@@ -1,7 +1,6 @@
 #include "nodes/master/inputs.hpp"
 
-#include "machines/can/message_map.hpp"
-#include "machines/can/signal_codec.hpp"
+#include "machines/can/codec.hpp"
 #include "msg/units.hpp"
 
 namespace ugv::nodes::master {
@@ -17,7 +16,8 @@ void EncoderInput::on_release() {
 }
 
 void CompassInput::on_frame(const can::CanFrame& f) {
-  if (f.dlc != can::message(can::id::compass_heading).dlc) {
+  can::CompassHeading h;
+  if (!can::decode(f, h).frame_ok()) {
     ++malformed_;
     return;
   }
@@ -27,10 +27,9 @@ void CompassInput::on_frame(const can::CanFrame& f) {
   }
   // CanRx calls this inside its release: that release's tick is now.
   const uint32_t tick = rx_->release_tick();
-  const uint32_t node_us = static_cast<uint32_t>(can::unpack_raw(f, can::compass_heading::sample_time_us));
   msg::CompassSample s;
-  s.heading_rad = msg::wrap_pi(can::unpack(f, can::compass_heading::heading_deg) * msg::kDegToRad);
-  s.sample_tick = msg::tick_of_local_us(tick, clock_->to_local_us(node_us));
+  s.heading_rad = msg::wrap_pi(h.heading_deg * msg::kDegToRad);
+  s.sample_tick = msg::tick_of_local_us(tick, clock_->to_local_us(h.sample_time_us));
   samples.write(tick, s);
   ++accepted_;
 }

@@ -42,11 +42,11 @@ TEST(HostsimGeometry, RayMeetsSegment) {
   const auto t = w::ray_segment_m({0, 0}, {1, 0}, s);
   ASSERT_TRUE(t);
   EXPECT_DOUBLE_EQ(*t, 3.0);
-  const Vector2d d = world::direction(std::atan2(1.0, 3.0));  // through the end (3, 1)
+  const Vector2d d = w::direction(std::atan2(1.0, 3.0));  // through the end (3, 1)
   const auto end = w::ray_segment_m({0, 0}, d, s);
   ASSERT_TRUE(end);
   EXPECT_NEAR(*end, std::sqrt(10.0), 1e-12);
-  EXPECT_FALSE(w::ray_segment_m({0, 0}, world::direction(std::atan2(1.01, 3.0)), s));
+  EXPECT_FALSE(w::ray_segment_m({0, 0}, w::direction(std::atan2(1.01, 3.0)), s));
   EXPECT_FALSE(w::ray_segment_m({0, 0}, {-1, 0}, s));
   // Along the segment's own line: the nearer end.
   const auto along = w::ray_segment_m({3, -3}, {0, 1}, s);

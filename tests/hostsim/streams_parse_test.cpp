@@ -198,7 +198,7 @@ struct Drive {
         // One epoch per millisecond at most (10 Hz): it is the one just sampled.
         const int64_t te = std::llround(static_cast<double>(epochs) * 1e9 / gps_params.rate_hz);
         const w::VehicleState v = world.state_at(te);
-        gps_truth.push_back({te, world::to_world(v.pose, {gps_params.antenna_forward_m, 0.0}), gps.last_error_m(),
+        gps_truth.push_back({te, w::to_world(v.pose, {gps_params.antenna_forward_m, 0.0}), gps.last_error_m(),
                              v.speed_mps});
       }
       feed(gps_parser, bytes);
