@@ -54,9 +54,14 @@ constexpr const char* kUsage =
     "  --gps-baud N       its bit rate (default 115200)\n"
     "  --lrf DEV          gps-lrf: the Hokuyo URG-04LX's serial line; it starts at\n"
     "                     115200 baud and the node moves it to 750000 with SS\n"
-    "  --scenario FILE    master: the mission, the vehicle's calibration and the site\n"
-    "                     from a scenario file (a path, or a name in the scenarios\n"
-    "                     folder); default: the thesis's mission and default parameters\n"
+    "  --scenario FILE    master: the mission and the site from a scenario file (a path,\n"
+    "                     or a name in the scenarios folder), and the vehicle it names;\n"
+    "                     default: the thesis's mission (Table 7.1), the NF origin at\n"
+    "                     the first RTK fix\n"
+    "  --vehicle FILE     master: the vehicle's parameters (calibration, laser mount,\n"
+    "                     PTEM threshold and inflation, gains) from a vehicle file (a\n"
+    "                     path, or a name in the vehicles folder); default: the\n"
+    "                     scenario's vehicle, else thesis-tank\n"
     "  --log FILE         every frame sent and received, candump format (kernel\n"
     "                     receive stamps); its first line records the node's clock for\n"
     "                     `ugv replay`\n"
@@ -221,7 +226,7 @@ int run(const std::vector<std::string>& args) {
   if (which != "compass" && which != "gps-lrf" && which != "master") {
     return ugv::tools::usage_error("node", "unknown node '" + which + "' (compass, gps-lrf or master)");
   }
-  std::string iface = "can0", compass_dev, gps_dev, lrf_dev, scenario_arg, log_path;
+  std::string iface = "can0", compass_dev, gps_dev, lrf_dev, scenario_arg, vehicle_arg, log_path;
   uint32_t compass_baud = 9600, gps_baud = 115200, first_tick = 1, bitrate = 500000;
   double variation_deg = 0, time_scale = 1;
   std::optional<double> duration_s;
@@ -234,7 +239,7 @@ int run(const std::vector<std::string>& args) {
     }
     const bool takes_value = a == "--can" || a == "--compass" || a == "--compass-baud" || a == "--variation" ||
                              a == "--gps" || a == "--gps-baud" || a == "--lrf" || a == "--scenario" ||
-                             a == "--log" || a == "--time-scale" || a == "--duration" || a == "--first-tick" ||
+                             a == "--vehicle" || a == "--log" || a == "--time-scale" || a == "--duration" || a == "--first-tick" ||
                              a == "--bitrate";
     if (!takes_value) return ugv::tools::usage_error("node", "unknown option " + a);
     if (i + 1 >= args.size()) return ugv::tools::usage_error("node", a + " needs a value");
@@ -250,6 +255,8 @@ int run(const std::vector<std::string>& args) {
       lrf_dev = v;
     } else if (a == "--scenario") {
       scenario_arg = v;
+    } else if (a == "--vehicle") {
+      vehicle_arg = v;
     } else if (a == "--log") {
       log_path = v;
     } else if (a == "--compass-baud" || a == "--gps-baud") {
@@ -279,17 +286,16 @@ int run(const std::vector<std::string>& args) {
     return ugv::tools::usage_error("node", "--gps and --lrf are for the gps-lrf node");
   }
   if (which != "master" && !scenario_arg.empty()) return ugv::tools::usage_error("node", "--scenario is for the master node");
+  if (which != "master" && !vehicle_arg.empty()) return ugv::tools::usage_error("node", "--vehicle is for the master node");
   if (which == "compass" && compass_dev.empty()) return ugv::tools::usage_error("node", "compass needs --compass DEV");
   if (which == "gps-lrf" && gps_dev.empty() && lrf_dev.empty()) {
     return ugv::tools::usage_error("node", "gps-lrf needs --gps DEV, --lrf DEV or both");
   }
 
-  ugv::nodes::master::Config master_config{};
-  std::string scenario_path;
-  if (which == "master" && !scenario_arg.empty()) {
+  ugv::hostsim::sim::MasterSetup master;
+  if (which == "master") {
     try {
-      scenario_path = ugv::hostsim::scenario::resolve_scenario(scenario_arg, ugv::tools::scenarios_dir()).string();
-      master_config = ugv::hostsim::sim::master_config(ugv::hostsim::scenario::load_scenario(scenario_path));
+      master = ugv::hostsim::sim::master_setup(scenario_arg, vehicle_arg, ugv::tools::scenarios_dir());
     } catch (const std::exception& e) {
       std::cerr << "ugv node: " << e.what() << '\n';
       return 2;
@@ -329,7 +335,8 @@ int run(const std::vector<std::string>& args) {
   header.clock.epoch_us = pacer.start_realtime_ns() / 1000;
   header.clock.time_scale = time_scale;
   header.clock.tick_us = 1000;
-  header.scenario = scenario_path;
+  header.scenario = master.scenario_file;
+  header.vehicle = master.vehicle_file;
   const host::NodeClock& clock = header.clock;
 
   std::unique_ptr<bench::NodeLog> log;
@@ -355,11 +362,14 @@ int run(const std::vector<std::string>& args) {
     ugv::nodes::gps_lrf::start(first_tick, out.port(), c);
   } else {
     feed = std::make_unique<bench::MasterFeed>(clock, out.port());
-    feed->start(out.port(), master_config);
+    feed->start(out.port(), master.config);
   }
-  std::fprintf(stderr, "ugv node: %s on %s%s, %g× real time%s\n", node_name, iface.c_str(),
-               which == "master" ? (scenario_path.empty() ? ", default mission" : (", " + scenario_path).c_str()) : "",
-               time_scale, log ? (", logging to " + log_path).c_str() : "");
+  const std::string what =
+      which != "master" ? ""
+                        : ", vehicle " + master.vehicle_name + ", " +
+                              (master.scenario_file.empty() ? "default mission" : master.scenario_file);
+  std::fprintf(stderr, "ugv node: %s on %s%s, %g× real time%s\n", node_name, iface.c_str(), what.c_str(), time_scale,
+               log ? (", logging to " + log_path).c_str() : "");
 
   const uint64_t last_k = duration_s ? static_cast<uint64_t>(std::llround(*duration_s * 1000.0)) : UINT64_MAX;
   int status = 0;

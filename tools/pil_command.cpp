@@ -21,7 +21,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: ugv pil [SCENARIO] [--seed N] [--out DIR] [--time-limit S] [--images DIR] [--json] [--quiet]\n"
+    "usage: ugv pil [SCENARIO] [--vehicle V] [--seed N] [--out DIR] [--time-limit S] [--images DIR] [--json]\n"
+    "               [--quiet]\n"
     "\n"
     "Runs SCENARIO (default thesis-obstacle-1) processor in the loop: the compass, gps_lrf\n"
     "and master nodes' firmware images (compass_node_pil.elf, gps_lrf_node_pil.elf,\n"
@@ -37,6 +38,9 @@ constexpr const char* kUsage =
     "share of a 25 MHz core, overruns; and `target_nodes`: per node the clock calibration,\n"
     "CPU share and link counters. Prints the slot table.\n"
     "\n"
+    "  --vehicle V       the vehicle instead of the scenario's (a file, or a name in the\n"
+    "                    vehicles folder); the host sends its master's parameters to the\n"
+    "                    master's image with the mission\n"
     "  --seed N          the noise seed (default: the scenario's)\n"
     "  --out DIR         where the files go\n"
     "  --time-limit S    stop after S simulated seconds (default: the scenario's)\n"
@@ -95,7 +99,7 @@ std::string slot_table(const ugv::hostsim::pil::QemuNodeSet& nodes) {
 
 int run(const std::vector<std::string>& args) {
   std::string name = "thesis-obstacle-1";
-  std::string out_dir;
+  std::string out_dir, vehicle;
   bool json = false, quiet = false, named = false;
   ugv::hostsim::sim::SimOptions options;
   options.slot_clock = ugv::hostsim::sim::SimOptions::SlotClock::Virtual;  // the host's nodes are never ticked
@@ -107,10 +111,12 @@ int run(const std::vector<std::string>& args) {
       json = true;
     } else if (a == "--quiet") {
       quiet = true;
-    } else if (a == "--seed" || a == "--out" || a == "--time-limit" || a == "--images") {
+    } else if (a == "--seed" || a == "--out" || a == "--time-limit" || a == "--images" || a == "--vehicle") {
       if (i + 1 >= args.size()) return ugv::tools::usage_error("pil", a + " needs a value");
       const std::string& v = args[++i];
-      if (a == "--out") {
+      if (a == "--vehicle") {
+        vehicle = v;
+      } else if (a == "--out") {
         out_dir = v;
       } else if (a == "--images") {
         if (!std::filesystem::is_directory(v)) return ugv::tools::usage_error("pil", "no such folder: " + v);
@@ -136,6 +142,7 @@ int run(const std::vector<std::string>& args) {
   ugv::hostsim::scenario::Scenario scenario;
   try {
     scenario = ugv::hostsim::scenario::load_scenario(ugv::hostsim::scenario::resolve_scenario(name, scenarios_dir()));
+    if (!vehicle.empty()) ugv::hostsim::scenario::use_vehicle(scenario, ugv::hostsim::scenario::find_vehicle(vehicle));
   } catch (const std::exception& e) {
     std::cerr << "ugv pil: " << e.what() << '\n';
     return 2;

@@ -33,12 +33,13 @@ namespace can = ugv::can;
 namespace master = ugv::nodes::master;
 
 constexpr const char* kUsage =
-    "usage: ugv replay LOG [--scenario FILE] [--every S] [--quiet]\n"
+    "usage: ugv replay LOG [--scenario FILE] [--vehicle FILE] [--every S] [--quiet]\n"
     "\n"
     "Runs the master node offline, tick by tick, on the frames of a candump log:\n"
-    "the log of `ugv node master --log FILE` (its first line gives the node's clock\n"
-    "and scenario), or the can.log of `ugv sim --drive-frames` (simulation time; the\n"
-    "scenario is read from the summary.json beside it). Every frame the master did not\n"
+    "the log of `ugv node master --log FILE` (its first line gives the node's clock,\n"
+    "vehicle and scenario), or the can.log of `ugv sim --drive-frames` (simulation time;\n"
+    "the scenario, and a vehicle given to `ugv sim`, are read from the summary.json\n"
+    "beside it). Every frame the master did not\n"
     "send reaches it at the tick it reached the live node (its receive stamp on the\n"
     "node's clock); encoder counts come from the log's plant_encoders frames.\n"
     "\n"
@@ -48,7 +49,10 @@ constexpr const char* kUsage =
     "duties (plant_pwm), heartbeats, telemetry of pose, motion, target, commands and\n"
     "tracks (not slot times nor status counters: those are measured times).\n"
     "\n"
-    "  --scenario FILE   the master's scenario (default: the one the log names)\n"
+    "  --scenario FILE   the master's scenario (default: the one the log names; none: the\n"
+    "                    default mission)\n"
+    "  --vehicle FILE    the master's vehicle (default: the one the log names, else the\n"
+    "                    scenario's, else thesis-tank)\n"
     "  --every S         seconds between decision lines (0: none)\n"
     "  --quiet           no decision lines\n"
     "\n"
@@ -80,18 +84,20 @@ std::string hex(const can::CanFrame& f) {
 }
 
 int run(const std::vector<std::string>& args) {
-  std::string log_path, scenario_arg;
+  std::string log_path, scenario_arg, vehicle_arg;
   double every_s = 1.0;
   bool quiet = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--quiet") {
       quiet = true;
-    } else if (a == "--scenario" || a == "--every") {
+    } else if (a == "--scenario" || a == "--vehicle" || a == "--every") {
       if (i + 1 >= args.size()) return ugv::tools::usage_error("replay", a + " needs a value");
       const std::string& v = args[++i];
       if (a == "--scenario") {
         scenario_arg = v;
+      } else if (a == "--vehicle") {
+        vehicle_arg = v;
       } else {
         char* end = nullptr;
         every_s = std::strtod(v.c_str(), &end);
@@ -123,12 +129,16 @@ int run(const std::vector<std::string>& args) {
       }
       clock = header->clock;
       if (scenario_arg.empty()) scenario_arg = header->scenario;
+      if (vehicle_arg.empty()) vehicle_arg = header->vehicle;
     } else if (scenario_arg.empty()) {
       const auto summary = std::filesystem::path(log_path).parent_path() / "summary.json";
       std::ifstream f(summary);
       if (f) {
         const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
         if (j.is_object() && j.contains("scenario") && j["scenario"].is_string()) scenario_arg = j["scenario"];
+        if (vehicle_arg.empty() && j.is_object() && j.contains("vehicle") && j["vehicle"].is_string()) {
+          vehicle_arg = j["vehicle"];
+        }
       }
     }
     records = bench::read_node_log(log_path);
@@ -136,19 +146,18 @@ int run(const std::vector<std::string>& args) {
     std::cerr << "ugv replay: " << e.what() << '\n';
     return 2;
   }
-  master::Config config{};
-  std::string scenario_name = "the master's defaults";
-  if (!scenario_arg.empty()) {
-    try {
-      const auto path = ugv::hostsim::scenario::resolve_scenario(scenario_arg, ugv::tools::scenarios_dir());
-      const auto scenario = ugv::hostsim::scenario::load_scenario(path);
-      config = ugv::hostsim::sim::master_config(scenario);
-      scenario_name = scenario.name;
-    } catch (const std::exception& e) {
-      std::cerr << "ugv replay: " << e.what() << '\n';
-      return 2;
-    }
+  ugv::hostsim::sim::MasterSetup setup;
+  try {
+    setup = ugv::hostsim::sim::master_setup(scenario_arg, vehicle_arg, ugv::tools::scenarios_dir());
+  } catch (const std::exception& e) {
+    std::cerr << "ugv replay: " << e.what() << '\n';
+    return 2;
   }
+  const master::Config& config = setup.config;
+  const std::string scenario_name =
+      (setup.scenario_file.empty() ? std::string("the default mission")
+                                   : std::filesystem::path(setup.scenario_file).stem().string()) +
+      ", vehicle " + setup.vehicle_name;
   if (records.empty()) {
     std::cerr << "ugv replay: " << log_path << " holds no frames\n";
     return 2;

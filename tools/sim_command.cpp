@@ -24,9 +24,9 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: ugv sim [SCENARIO] [--seed N] [--out DIR] [--json] [--time-limit S] [--reproducible]\n"
-    "               [--drive-frames] [--quiet]\n"
-    "       ugv sim --campaign random [--runs N] [--seed S] [--jobs J] [--out DIR] [--json]\n"
+    "usage: ugv sim [SCENARIO] [--vehicle V] [--seed N] [--out DIR] [--json] [--time-limit S]\n"
+    "               [--reproducible] [--drive-frames] [--quiet]\n"
+    "       ugv sim --campaign random [--vehicle V] [--runs N] [--seed S] [--jobs J] [--out DIR] [--json]\n"
     "\n"
     "Runs SCENARIO (a file, or a name in the scenarios folder; default thesis-obstacle-1)\n"
     "in the lockstep simulation: the compass, gps_lrf and master nodes, the CAN bus at\n"
@@ -42,6 +42,9 @@ constexpr const char* kUsage =
     "                    and virtual-target paths, waypoints with their circles (north up)\n"
     "  heading.svg       commanded vs actual heading and speed over time\n"
     "\n"
+    "  --vehicle V       the vehicle instead of the scenario's (a file, or a name in the\n"
+    "                    vehicles folder): the tank as built and its master's parameters;\n"
+    "                    the scenario's slip and drift stay (summary.json names it)\n"
     "  --seed N          the noise seed (default: the scenario's)\n"
     "  --out DIR         where the files go\n"
     "  --json            print summary.json on standard output instead of the summary\n"
@@ -79,12 +82,13 @@ bool parse_count(const std::string& v, int& out) {
 }
 
 int run_campaign(const std::string& out_dir_arg, int runs, std::optional<uint64_t> seed, int jobs, bool json,
-                 bool quiet) {
+                 bool quiet, const std::string& vehicle) {
   namespace sim = ugv::hostsim::sim;
   ugv::hostsim::scenario::Scenario base;
   try {
     base = ugv::hostsim::scenario::load_scenario(
         ugv::hostsim::scenario::resolve_scenario("thesis-obstacle-1", scenarios_dir()));
+    if (!vehicle.empty()) ugv::hostsim::scenario::use_vehicle(base, ugv::hostsim::scenario::find_vehicle(vehicle));
   } catch (const std::exception& e) {
     std::cerr << "ugv sim: " << e.what() << '\n';
     return 2;
@@ -160,7 +164,7 @@ int run(const std::vector<std::string>& args) {
   std::string name = "thesis-obstacle-1";
   std::string out_dir;
   bool json = false, quiet = false, named = false;
-  std::string campaign;
+  std::string campaign, vehicle;
   int runs = 100, jobs = 1;
   ugv::hostsim::sim::SimOptions options;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -174,10 +178,12 @@ int run(const std::vector<std::string>& args) {
     } else if (a == "--reproducible") {
       options.slot_clock = ugv::hostsim::sim::SimOptions::SlotClock::Virtual;
     } else if (a == "--seed" || a == "--out" || a == "--time-limit" || a == "--campaign" || a == "--runs" ||
-               a == "--jobs") {
+               a == "--jobs" || a == "--vehicle") {
       if (i + 1 >= args.size()) return ugv::tools::usage_error("sim", a + " needs a value");
       const std::string& v = args[++i];
-      if (a == "--campaign") {
+      if (a == "--vehicle") {
+        vehicle = v;
+      } else if (a == "--campaign") {
         if (v != "random") return ugv::tools::usage_error("sim", "the only campaign is `random`, not " + v);
         campaign = v;
       } else if (a == "--runs") {
@@ -206,7 +212,7 @@ int run(const std::vector<std::string>& args) {
   }
   if (!campaign.empty()) {
     if (named) return ugv::tools::usage_error("sim", "a campaign makes its own scenarios (got " + name + ")");
-    return run_campaign(out_dir, runs, options.seed, jobs, json, quiet);
+    return run_campaign(out_dir, runs, options.seed, jobs, json, quiet, vehicle);
   }
   ugv::hostsim::scenario::Scenario scenario;
   try {
@@ -219,6 +225,7 @@ int run(const std::vector<std::string>& args) {
     } else {
       scenario = ugv::hostsim::scenario::load_scenario(ugv::hostsim::scenario::resolve_scenario(name, scenarios_dir()));
     }
+    if (!vehicle.empty()) ugv::hostsim::scenario::use_vehicle(scenario, ugv::hostsim::scenario::find_vehicle(vehicle));
   } catch (const std::exception& e) {
     std::cerr << "ugv sim: " << e.what() << '\n';
     return 2;

@@ -2,27 +2,20 @@
 // MasterParam ↔ master::Config, shared by the master's PIL image (which sets)
 // and the host (which reads the scenario's Config).
 #include "boards/pil/pil_params.hpp"
-#include "nodes/master/master_node.hpp"
+#include "nodes/master/master_config.hpp"
+#include "nodes/master/vehicle_params.hpp"
 
 namespace ugv::boards::pil {
 
-// The double field of `id` (at `index` for the per-waypoint and per-obstacle
-// ones), or null for an integer field, an unknown id or an index out of range.
+static_assert(nodes::master::kVehicleParamCount <= 255, "a vehicle parameter's place travels as the u8 index");
+
+// The double field of mission parameter `id` (at `index` for the per-waypoint
+// and per-obstacle ones), or null for an integer field, a vehicle parameter,
+// an unknown id or an index out of range.
 inline double* master_double(nodes::master::Config& c, MasterParam id, uint8_t index) {
   const bool wp = index < guidance::Waypoints::kCapacity;
   const bool ob = index < nodes::master::kMaxPrefed;
   switch (id) {
-    case MasterParam::LeftCountsPerM: return &c.dead_reckoning.left_counts_per_m;
-    case MasterParam::RightCountsPerM: return &c.dead_reckoning.right_counts_per_m;
-    case MasterParam::DeadReckoningTrackWidthM: return &c.dead_reckoning.track_width_m;
-    case MasterParam::WheelRadiusM: return &c.controller.wheel_radius_m;
-    case MasterParam::ControllerTrackWidthM: return &c.controller.track_width_m;
-    case MasterParam::OmegaMaxRadps: return &c.controller.omega_max_radps;
-    case MasterParam::MaxSpeedMps: return &c.controller.max_speed_mps;
-    case MasterParam::PwmOmegaMaxRadps: return &c.pwm.omega_max_radps;
-    case MasterParam::LrfMountForwardM: return &c.mapper.transform.mount_x_fwd_m;
-    case MasterParam::VehicleHalfWidthM: return &c.mapper.vehicle_half_width_m;
-    case MasterParam::RestrictedLevel: return &c.mapper.restricted_level;
     case MasterParam::OriginLatDeg: return &c.gps.origin_lat_deg;
     case MasterParam::OriginLonDeg: return &c.gps.origin_lon_deg;
     case MasterParam::MissionXM: return wp ? &c.mission[index].x() : nullptr;
@@ -39,13 +32,15 @@ inline double* master_double(nodes::master::Config& c, MasterParam id, uint8_t i
   }
 }
 
-// False for an unknown id, an index out of range or a count too large.
+// False for an unknown id, an index out of range, a count too large or a whole
+// vehicle parameter its field cannot hold.
 inline bool set_master_param(nodes::master::Config& c, MasterParam id, uint8_t index, double value) {
   if (double* f = master_double(c, id, index)) {
     *f = value;
     return true;
   }
   switch (id) {
+    case MasterParam::Vehicle: return nodes::master::set_vehicle_param(c, index, value);
     case MasterParam::OriginGiven: c.gps.origin_given = value != 0.0; return true;
     case MasterParam::UsePrefed: c.use_prefed = value != 0.0; return true;
     case MasterParam::MissionCount:
@@ -63,6 +58,7 @@ inline bool set_master_param(nodes::master::Config& c, MasterParam id, uint8_t i
 inline double get_master_param(nodes::master::Config& c, MasterParam id, uint8_t index) {
   if (double* f = master_double(c, id, index)) return *f;
   switch (id) {
+    case MasterParam::Vehicle: return nodes::master::vehicle_param(c, index);
     case MasterParam::OriginGiven: return c.gps.origin_given ? 1.0 : 0.0;
     case MasterParam::UsePrefed: return c.use_prefed ? 1.0 : 0.0;
     case MasterParam::MissionCount: return c.mission_count;
@@ -74,6 +70,7 @@ inline double get_master_param(nodes::master::Config& c, MasterParam id, uint8_t
 // How many indices `id` has in `c` (1 for a scalar).
 inline uint8_t master_param_indices(const nodes::master::Config& c, MasterParam id) {
   switch (id) {
+    case MasterParam::Vehicle: return static_cast<uint8_t>(nodes::master::kVehicleParamCount);
     case MasterParam::MissionXM:
     case MasterParam::MissionYM: return c.mission_count;
     case MasterParam::PrefedXM:

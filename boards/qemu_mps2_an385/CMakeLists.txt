@@ -67,7 +67,7 @@ if(TARGET ugv_master_node)
   # Stack: the same node code as master_node_pil, which measured 4260 B at the
   # deepest over the whole of thesis-obstacle-1 processor in the loop.
   ugv_firmware(master_node SOURCES images/master_node_main.cpp
-    LIBS ugv_master_node ugv_mapper ugv_ptem ugv_pose_history ugv_guidance ugv_controller ugv_pwm
+    LIBS ugv_default_vehicle ugv_master_node ugv_mapper ugv_ptem ugv_pose_history ugv_guidance ugv_controller ugv_pwm
          ugv_dead_reckoning ugv_geo ugv_node_common ugv_can ugv_runtime STACK 4608)
 endif()
 

@@ -6,178 +6,23 @@
 #include <cstdlib>
 #include <fstream>
 #include <initializer_list>
-#include <limits>
-#include <nlohmann/json.hpp>
 #include <numbers>
-#include <set>
 #include <sstream>
 
+#include "hostsim/scenario/json_reader.hpp"
 #include "hostsim/sensors/nmea_format.hpp"
 
 namespace ugv::hostsim::scenario {
 
 namespace {
 
-using nlohmann::json;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using namespace json_reader;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// Shortest text that reads back as the same double ("-1", "0.127", "1e-09").
-std::string number_text(double v) {
-  char buf[40];
-  if (v == std::floor(v) && std::abs(v) < 1e15) {
-    std::snprintf(buf, sizeof buf, "%.0f", v);
-    return buf;
-  }
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
-std::string value_text(const json& j) {
-  if (j.is_number()) return number_text(j.get<double>());
-  std::string s = j.dump();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return std::string(j.type_name()) + " " + s;
-}
-
-// A closed or open interval; ±inf for no bound.
-struct Limits {
-  double lo = -kInf, hi = kInf;
-  bool lo_open = false, hi_open = false;
-
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-  std::string describe() const {
-    if (hi == kInf) return std::string("must be ") + (lo_open ? "> " : ">= ") + number_text(lo);
-    if (lo == -kInf) return std::string("must be ") + (hi_open ? "< " : "<= ") + number_text(hi);
-    return std::string("must be in ") + (lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) +
-           (hi_open ? ")" : "]");
-  }
-};
-Limits closed(double lo, double hi) { return {lo, hi, false, false}; }
-Limits open_closed(double lo, double hi) { return {lo, hi, true, false}; }
-Limits closed_open(double lo, double hi) { return {lo, hi, false, true}; }
-Limits positive(double hi = kInf) { return {0.0, hi, true, false}; }
-Limits non_negative(double hi = kInf) { return {0.0, hi, false, false}; }
-Limits any() { return {}; }
-
-// One JSON object being read: every key read is remembered, and done()
-// rejects the others.
-class Reader {
- public:
-  Reader(const json& j, std::string path, const std::string& label) : j_(j), path_(std::move(path)), label_(label) {
-    if (!j.is_object()) fail_here("must be an object, got " + value_text(j));
-  }
-
-  [[noreturn]] void fail(std::string_view key, const std::string& message) const {
-    throw ScenarioError("scenario " + label_ + ": " + path_ + "/" + std::string(key) + ": " + message);
-  }
-  [[noreturn]] void fail_here(const std::string& message) const {
-    throw ScenarioError("scenario " + label_ + ": " + (path_.empty() ? "/" : path_) + ": " + message);
-  }
-  const std::string& path() const { return path_; }
-  const std::string& label() const { return label_; }
-  bool has(const char* key) {
-    known_.insert(key);
-    return j_.contains(key);
-  }
-
-  double number(const char* key, double def, Limits lim) {
-    if (!has(key)) return def;
-    return checked_number(key, lim);
-  }
-  double required_number(const char* key, Limits lim) {
-    if (!has(key)) fail(key, "is required (a number)");
-    return checked_number(key, lim);
-  }
-  std::optional<double> optional_number(const char* key, Limits lim) {
-    if (!has(key)) return std::nullopt;
-    return checked_number(key, lim);
-  }
-  int64_t integer(const char* key, int64_t def, int64_t lo, int64_t hi) {
-    if (!has(key)) return def;
-    const json& v = j_.at(key);
-    if (!v.is_number_integer() && !(v.is_number_float() && std::floor(v.get<double>()) == v.get<double>())) {
-      fail(key, "must be a whole number, got " + value_text(v));
-    }
-    const double d = v.get<double>();
-    if (d < static_cast<double>(lo) || d > static_cast<double>(hi)) {
-      fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + value_text(v));
-    }
-    return v.is_number_integer() ? v.get<int64_t>() : static_cast<int64_t>(d);
-  }
-  uint64_t unsigned_integer(const char* key, uint64_t def) {
-    if (!has(key)) return def;
-    const json& v = j_.at(key);
-    if (v.is_number_unsigned()) return v.get<uint64_t>();
-    if (v.is_number_integer()) fail(key, "must be >= 0, got " + value_text(v));
-    fail(key, "must be a whole number from 0 to 18446744073709551615, got " + value_text(v));
-  }
-  bool boolean(const char* key, bool def) {
-    if (!has(key)) return def;
-    const json& v = j_.at(key);
-    if (!v.is_boolean()) fail(key, "must be true or false, got " + value_text(v));
-    return v.get<bool>();
-  }
-  std::string text(const char* key, const std::string& def) {
-    if (!has(key)) return def;
-    const json& v = j_.at(key);
-    if (!v.is_string()) fail(key, "must be a string, got " + value_text(v));
-    return v.get<std::string>();
-  }
-  std::string choice(const char* key, const std::string& def, std::initializer_list<const char*> options) {
-    const std::string v = text(key, def);
-    for (const char* o : options) {
-      if (v == o) return v;
-    }
-    std::string list;
-    for (const char* o : options) list += std::string(list.empty() ? "" : ", ") + "\"" + o + "\"";
-    fail(key, "must be one of " + list + ", got \"" + v + "\"");
-  }
-  // A nested object (absent: an empty one, so its defaults apply).
-  Reader object(const char* key) {
-    static const json kEmpty = json::object();
-    return Reader(has(key) ? j_.at(key) : kEmpty, path_ + "/" + key, label_);
-  }
-  // A nested array, empty when absent.
-  const json& array(const char* key) {
-    static const json kEmpty = json::array();
-    if (!has(key)) return kEmpty;
-    const json& v = j_.at(key);
-    if (!v.is_array()) fail(key, "must be an array, got " + value_text(v));
-    return v;
-  }
-  void done() const {
-    for (const auto& item : j_.items()) {
-      if (known_.count(item.key()) == 0) {
-        std::string list;
-        for (const std::string& k : known_) list += (list.empty() ? "" : ", ") + k;
-        fail(item.key(), "unknown key (known here: " + list + ")");
-      }
-    }
-  }
-
- private:
-  double checked_number(const char* key, Limits lim) {
-    const json& v = j_.at(key);
-    if (!v.is_number()) fail(key, "must be a number, got " + value_text(v));
-    const double d = v.get<double>();
-    if (!lim.contains(d)) fail(key, lim.describe() + ", got " + value_text(v));
-    return d;
-  }
-
-  const json& j_;
-  std::string path_;
-  const std::string& label_;
-  std::set<std::string> known_;
-};
-
-Reader element(const json& array, size_t i, const Reader& parent, const char* key) {
-  return Reader(array.at(i), parent.path() + "/" + key + "/" + std::to_string(i), parent.label());
+// Where a key of the vehicle went, for the error of a scenario that still gives it.
+std::string moved_to_vehicle(const std::string& vehicle_path) {
+  return "is the vehicle's now: " + vehicle_path +
+         " in the vehicle file the scenario names with \"vehicle\" (vehicles/SCHEMA.md)";
 }
 
 // Bit rates a device's UART may be set to.
@@ -191,20 +36,17 @@ uint32_t baud(Reader& r, const char* key, uint32_t def, std::initializer_list<ui
   r.fail(key, "must be one of " + list + ", got " + std::to_string(v));
 }
 
+// The scenario's tank: how this run's ground and motors deviate from the
+// vehicle as built (the rest of the tank is the vehicle file's).
 world::TankParams read_tank(Reader r) {
   world::TankParams t;
-  t.length_m = r.number("length_m", t.length_m, open_closed(0, 5));
-  t.width_m = r.number("width_m", t.width_m, open_closed(0, 5));
-  t.effective_track_m = r.number("effective_track_m", t.effective_track_m, open_closed(0, 10));
-  t.sprocket_radius_m = r.number("sprocket_radius_m", t.sprocket_radius_m, open_closed(0, 1));
-  t.top_speed_mps = r.number("top_speed_mps", t.top_speed_mps, open_closed(0, 10));
-  t.stall_duty = r.number("stall_duty", t.stall_duty, closed_open(0, 1));
-  t.motor_lag_s = r.number("motor_lag_s", t.motor_lag_s, closed(0, 10));
+  for (const char* key : {"length_m", "width_m", "effective_track_m", "sprocket_radius_m", "top_speed_mps",
+                          "stall_duty", "motor_lag_s", "encoder_ticks_per_m", "motor_current_full_a"}) {
+    r.moved(key, moved_to_vehicle(std::string("/tank/") + key));
+  }
   t.slip_left = r.number("slip_left", t.slip_left, closed_open(0, 1));
   t.slip_right = r.number("slip_right", t.slip_right, closed_open(0, 1));
   t.drift_deg_per_10m = r.number("drift_deg_per_10m", t.drift_deg_per_10m, closed(-90, 90));
-  t.encoder_ticks_per_m = r.number("encoder_ticks_per_m", t.encoder_ticks_per_m, open_closed(0, 1e7));
-  t.motor_current_full_a = r.number("motor_current_full_a", t.motor_current_full_a, closed(0, 100));
   r.done();
   return t;
 }
@@ -217,7 +59,7 @@ sensors::LrfParams read_lrf(Reader r) {
   p.min_range_m = r.number("min_range_m", p.min_range_m, closed(0, 1));
   p.reliable_range_m = r.number("reliable_range_m", p.reliable_range_m, open_closed(0, 60));
   p.max_range_m = r.number("max_range_m", p.max_range_m, open_closed(0, 60));
-  p.mount_forward_m = r.number("mount_forward_m", p.mount_forward_m, closed(-5, 5));
+  r.moved("mount_forward_m", moved_to_vehicle("/tank/lrf_mount_forward_m"));
   p.scan_phase_s = r.number("scan_phase_s", p.scan_phase_s, closed_open(0, 0.1));
   p.response_latency_s = r.number("response_latency_s", p.response_latency_s, closed(0, 1));
   if (p.reliable_range_m > p.max_range_m) {
@@ -291,7 +133,7 @@ sensors::GpsParams read_gps(Reader r, const Site& site) {
   }
   p.minute_decimals = static_cast<int>(r.integer("minute_decimals", p.minute_decimals, 4, 10));
   p.latency_s = r.number("latency_s", p.latency_s, closed(0, 1));
-  p.antenna_forward_m = r.number("antenna_forward_m", p.antenna_forward_m, closed(-5, 5));
+  r.moved("antenna_forward_m", moved_to_vehicle("/tank/gps_antenna_forward_m"));
   p.speed_sigma_mps = r.number("speed_sigma_mps", p.speed_sigma_mps, closed(0, 10));
   p.hdop = r.number("hdop", p.hdop, closed(0, 99));
   p.satellites = static_cast<int>(r.integer("satellites", p.satellites, 0, 99));
@@ -359,18 +201,60 @@ world::Vector2d read_point(Reader r) {
   return {x, y};
 }
 
+// Nothing may touch the vehicle where it starts.
+void check_start(const Scenario& s, const std::string& prefix) {
+  const world::Footprint fp{s.tank.length_m, s.tank.width_m};
+  for (size_t i = 0; i < s.obstacles.cylinders.size(); ++i) {
+    const double c = world::footprint_circle_clearance_m(s.start, fp, s.obstacles.cylinders[i]);
+    if (c <= 0.0) {
+      throw ScenarioError(prefix + ": /obstacles/" + std::to_string(i) + ": overlaps the vehicle at the start (clearance " +
+                          number_text(c) + " m)");
+    }
+  }
+  for (size_t i = 0; i < s.obstacles.walls.size(); ++i) {
+    if (world::footprint_segment_clearance_m(s.start, fp, s.obstacles.walls[i]) <= 0.0) {
+      throw ScenarioError(prefix + ": /walls/" + std::to_string(i) + ": touches the vehicle at the start");
+    }
+  }
+}
+
+void put_vehicle(Scenario& s, Vehicle v, const std::string& prefix) {
+  const VehicleTank& t = v.tank;
+  s.tank.length_m = t.length_m;
+  s.tank.width_m = t.width_m;
+  s.tank.effective_track_m = t.effective_track_m;
+  s.tank.sprocket_radius_m = t.sprocket_radius_m;
+  s.tank.top_speed_mps = t.top_speed_mps;
+  s.tank.stall_duty = t.stall_duty;
+  s.tank.motor_lag_s = t.motor_lag_s;
+  s.tank.encoder_ticks_per_m = t.encoder_ticks_per_m;
+  s.tank.motor_current_full_a = t.motor_current_full_a;
+  s.lrf.mount_forward_m = t.lrf_mount_forward_m;
+  s.gps.antenna_forward_m = t.gps_antenna_forward_m;
+  s.vehicle = std::move(v);
+  check_start(s, prefix);
+}
+
 }  // namespace
 
-Scenario parse_scenario(std::string_view json_text, const std::string& label) {
+void use_vehicle(Scenario& s, Vehicle v) {
+  put_vehicle(s, std::move(v), "scenario " + s.name);
+  s.vehicle_replaced = true;
+}
+
+Scenario parse_scenario(std::string_view json_text, const std::string& label,
+                        const std::filesystem::path& vehicle_dir) {
+  const std::string prefix = "scenario " + label;
   json root;
   try {
     root = json::parse(json_text);
   } catch (const json::parse_error& e) {
-    throw ScenarioError("scenario " + label + ": not valid JSON: " + e.what());
+    throw ScenarioError(prefix + ": not valid JSON: " + e.what());
   }
-  Reader r(root, "", label);
+  Reader r(root, "", prefix);
   Scenario s;
   s.description = r.text("description", "");
+  const std::string vehicle = r.text("vehicle", kDefaultVehicle);
   s.seed = r.unsigned_integer("seed", s.seed);
   s.time_limit_s = r.number("time_limit_s", s.time_limit_s, open_closed(0, 86400));
 
@@ -417,7 +301,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& label) {
     Reader p = r.object("ptem");
     s.ptem.source = p.choice("source", "mapped", {"mapped", "prefed"}) == "prefed" ? Ptem::Source::Prefed
                                                                                  : Ptem::Source::Mapped;
-    s.ptem.threshold = p.number("threshold", s.ptem.threshold, open_closed(0, 100));
+    p.moved("threshold", moved_to_vehicle("/master/mapper/restricted_level"));
     const json& pre = p.array("prefed");
     for (size_t i = 0; i < pre.size(); ++i) {
       Reader o = element(pre, i, p, "prefed");
@@ -442,29 +326,22 @@ Scenario parse_scenario(std::string_view json_text, const std::string& label) {
   s.gps.start_utc_ms = sensors::nmea::parse_utc_ms(s.site.start_utc);
   r.done();
 
-  // Whole-scenario checks.
-  const world::Footprint fp{s.tank.length_m, s.tank.width_m};
-  for (size_t i = 0; i < s.obstacles.cylinders.size(); ++i) {
-    const double c = world::footprint_circle_clearance_m(s.start, fp, s.obstacles.cylinders[i]);
-    if (c <= 0.0) {
-      throw ScenarioError("scenario " + label + ": /obstacles/" + std::to_string(i) +
-                          ": overlaps the vehicle at the start (clearance " + number_text(c) + " m)");
-    }
+  Vehicle v;
+  try {
+    v = find_vehicle(vehicle, vehicle_dir);
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(prefix + ": /vehicle: " + e.what());
   }
-  for (size_t i = 0; i < s.obstacles.walls.size(); ++i) {
-    if (world::footprint_segment_clearance_m(s.start, fp, s.obstacles.walls[i]) <= 0.0) {
-      throw ScenarioError("scenario " + label + ": /walls/" + std::to_string(i) + ": touches the vehicle at the start");
-    }
-  }
+  put_vehicle(s, std::move(v), prefix);
   return s;
 }
 
-Scenario load_scenario(const std::filesystem::path& file) {
+Scenario load_scenario(const std::filesystem::path& file, const std::filesystem::path& vehicle_dir) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ScenarioError("scenario file not found: " + file.string());
   std::ostringstream text;
   text << in.rdbuf();
-  Scenario s = parse_scenario(text.str(), file.filename().string());
+  Scenario s = parse_scenario(text.str(), file.filename().string(), vehicle_dir);
   s.name = file.stem().string();
   return s;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Scenario files (scenarios/*.json, schema in scenarios/SCHEMA.md): the world,
-// the vehicle, its sensors and the mission of one simulated run.
+// the vehicle it names (vehicles/*.json), its sensors' error models and the
+// mission of one simulated run.
 //
 // The loader is strict: an unknown key, a value of the wrong type or out of its
 // range is an error naming the file and the key's JSON path, e.g.
@@ -14,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "hostsim/scenario/scenario_error.hpp"
+#include "hostsim/scenario/vehicle.hpp"
 #include "hostsim/sensors/compass.hpp"
 #include "hostsim/sensors/gps.hpp"
 #include "hostsim/sensors/lrf.hpp"
@@ -21,11 +24,6 @@
 #include "hostsim/world/tank.hpp"
 
 namespace ugv::hostsim::scenario {
-
-class ScenarioError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct Waypoint {
   double x_m;
@@ -46,10 +44,10 @@ struct PrefedObstacle {
   std::optional<double> sigma_m;  // absent: the master derives σ from the radius (DESIGN.md §6)
 };
 
+// The threshold f_r is the vehicle's (its master's mapper.restricted_level).
 struct Ptem {
   enum class Source { Mapped, Prefed };
   Source source = Source::Mapped;
-  double threshold = 0.01;  // f_r
   std::vector<PrefedObstacle> prefed;
 };
 
@@ -72,17 +70,28 @@ struct Scenario {
   Mission mission;
   Ptem ptem;
   world::Obstacles obstacles;
+  // The vehicle the scenario names ("vehicle", default thesis-tank): its master's
+  // parameters, and the tank as built, which the truth below is made of.
+  Vehicle vehicle;
+  bool vehicle_replaced = false;  // by use_vehicle (`--vehicle`): summary.json names it
+  // The truth: the vehicle's tank with the scenario's slip and drift.
   world::TankParams tank;
   Site site;
-  sensors::LrfParams lrf;
+  sensors::LrfParams lrf;          // mount_forward_m from the vehicle
   sensors::CompassParams compass;  // variation filled from the site
-  sensors::GpsParams gps;          // altitude, geoid, variation and start time filled from the site
+  sensors::GpsParams gps;          // altitude, geoid, variation and start time from the site, antenna from the vehicle
 };
 
-// Reads and checks a scenario file. Throws ScenarioError.
-Scenario load_scenario(const std::filesystem::path& file);
+// Reads and checks a scenario file and the vehicle it names (looked up in
+// vehicle_dir). Throws ScenarioError.
+Scenario load_scenario(const std::filesystem::path& file, const std::filesystem::path& vehicle_dir = vehicles_dir());
 // Checks JSON text; label names it in errors (normally the file name).
-Scenario parse_scenario(std::string_view json_text, const std::string& label);
+Scenario parse_scenario(std::string_view json_text, const std::string& label,
+                        const std::filesystem::path& vehicle_dir = vehicles_dir());
+// Another vehicle under the scenario (`--vehicle`): the truth's tank and sensor
+// mounts and the master's parameters become v's; the scenario's slip and drift
+// stay. Throws ScenarioError if something then touches the vehicle at the start.
+void use_vehicle(Scenario& s, Vehicle v);
 // A path as given if it names a file, else scenarios_dir/<name>.json.
 // Throws ScenarioError listing the known scenarios when neither exists.
 std::filesystem::path resolve_scenario(const std::string& name_or_path, const std::filesystem::path& scenarios_dir);

@@ -8,6 +8,7 @@ if(TARGET ugv_master_node AND TARGET ugv_gps_lrf_node AND TARGET ugv_compass_nod
     DEPENDS ugv_hostsim_scenario ugv_hostsim_bus ugv_hostsim_report ugv_master_node ugv_gps_lrf_node
             ugv_compass_node ugv_board_host ugv_board_sim nlohmann_json::nlohmann_json Threads::Threads
     TESTS tests/hostsim/simulation_test.cpp tests/hostsim/can_log_file_test.cpp tests/hostsim/sim_cli_test.cpp tests/hostsim/campaign_test.cpp
+          tests/hostsim/vehicle_test.cpp
     BENCHMARKS tests/bench/master_slots_bench.cpp tests/bench/sim_speed_bench.cpp
     COMMANDS tools/sim_command.cpp)
 endif()

@@ -84,7 +84,6 @@ scenario::Scenario random_scenario(const scenario::Scenario& base, uint64_t seed
   s.description = "random field (hostsim/sim/campaign.hpp)";
   s.seed = seed;
   s.ptem = scenario::Ptem{};
-  s.ptem.threshold = base.ptem.threshold;
   s.obstacles = world::Obstacles{};
   s.start = world::Pose{};
   world::Rng rng = world::Rng::stream(seed, "campaign");

@@ -1,34 +1,28 @@
 #include "hostsim/sim/master_config.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "machines/ptem/ptem.hpp"
+#include "nodes/master/vehicle_params.hpp"
 
 namespace ugv::hostsim::sim {
 
 namespace master = ugv::nodes::master;
 
-master::Config master_config(const scenario::Scenario& s) {
+master::Config master_config(const scenario::Vehicle& vehicle) {
   master::Config c;
-  const world::TankParams& t = s.tank;
-  // A calibrated vehicle: counts per metre of ground travel (the slip measured
-  // on a known distance), b_eff from turning in place against the compass.
-  c.dead_reckoning.left_counts_per_m = t.encoder_ticks_per_m / (1.0 - t.slip_left);
-  c.dead_reckoning.right_counts_per_m = t.encoder_ticks_per_m / (1.0 - t.slip_right);
-  c.dead_reckoning.track_width_m = t.effective_track_m;
-  c.controller.wheel_radius_m = t.sprocket_radius_m;
-  c.controller.track_width_m = t.effective_track_m;
-  c.controller.omega_max_radps = t.top_speed_mps / t.sprocket_radius_m;
-  c.controller.max_speed_mps = t.top_speed_mps;
-  c.pwm.omega_max_radps = c.controller.omega_max_radps;
-  c.mapper.transform.mount_x_fwd_m = s.lrf.mount_forward_m;
-  // Guidance treats the vehicle as a point, so obstacles grow by the radius of
-  // the circle around the hull (its corners sweep that when it turns), not by
-  // its half-width alone.
-  c.mapper.vehicle_half_width_m = std::hypot(0.5 * t.length_m, 0.5 * t.width_m);
-  c.mapper.restricted_level = s.ptem.threshold;
+  // The reader checked every value against the list's ranges and whole fields.
+  if (!master::apply_vehicle(c, vehicle.master)) {
+    throw std::runtime_error("vehicle " + vehicle.name + ": a whole-number parameter out of its field's range");
+  }
+  return c;
+}
+
+master::Config master_config(const scenario::Scenario& s) {
+  master::Config c = master_config(s.vehicle);
   // NF is the site's frame: the RTK base is surveyed in.
   c.gps.origin_given = true;
   c.gps.origin_lat_deg = s.site.origin_lat_deg;
@@ -59,13 +53,34 @@ master::Config master_config(const scenario::Scenario& s) {
       double r = o.radius_m;
       if (o.sigma_m) {
         // A given σ fixes the boundary; the master grows every radius by the
-        // vehicle's half-width and margin, so give it the radius that yields it.
-        r = ptem::boundary_radius_m(*o.sigma_m * *o.sigma_m, s.ptem.threshold) - grow;
+        // vehicle's radius and margin, so give it the radius that yields it.
+        r = ptem::boundary_radius_m(*o.sigma_m * *o.sigma_m, c.mapper.restricted_level) - grow;
       }
       c.prefed[i] = master::PrefedObstacle{o.x_m, o.y_m, r};
     }
   }
   return c;
+}
+
+MasterSetup master_setup(const std::string& scenario_arg, const std::string& vehicle_arg,
+                         const std::filesystem::path& scenarios_dir) {
+  MasterSetup m;
+  std::optional<scenario::Vehicle> vehicle;
+  if (!vehicle_arg.empty()) vehicle = scenario::find_vehicle(vehicle_arg);
+  if (scenario_arg.empty()) {
+    if (!vehicle) vehicle = scenario::find_vehicle(scenario::kDefaultVehicle);
+    m.config = master_config(*vehicle);
+  } else {
+    const auto path = scenario::resolve_scenario(scenario_arg, scenarios_dir);
+    scenario::Scenario s = scenario::load_scenario(path);
+    if (vehicle) scenario::use_vehicle(s, *vehicle);
+    m.config = master_config(s);
+    m.scenario_file = path.string();
+    vehicle = s.vehicle;
+  }
+  m.vehicle_file = vehicle->file;
+  m.vehicle_name = vehicle->name;
+  return m;
 }
 
 }  // namespace ugv::hostsim::sim

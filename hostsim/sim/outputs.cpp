@@ -71,6 +71,7 @@ nlohmann::json summary_json(const SimResult& r) {
   using nlohmann::json;
   json j;
   j["scenario"] = r.scenario;
+  if (!r.vehicle.empty()) j["vehicle"] = r.vehicle;
   j["seed"] = r.seed;
   j["success"] = r.success;
   j["outcome"] = r.outcome;

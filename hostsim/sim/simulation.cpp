@@ -145,6 +145,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
 
   SimResult result;
   result.scenario = s.name;
+  if (s.vehicle_replaced) result.vehicle = s.vehicle.file;
   result.seed = s.seed;
   result.waypoint_count = static_cast<int>(s.mission.waypoints.size());
 

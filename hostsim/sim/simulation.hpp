@@ -104,6 +104,7 @@ struct CanLogLine {
 
 struct SimResult {
   std::string scenario;
+  std::string vehicle;  // the vehicle file, when another than the scenario's (`--vehicle`)
   uint64_t seed = 0;
   bool success = false;
   std::string outcome;  // "mission complete", "collision", "time limit", ...

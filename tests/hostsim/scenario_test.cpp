@@ -46,7 +46,8 @@ TEST(ScenarioLoader, MinimalScenarioTakesTheDocumentedDefaults) {
   EXPECT_EQ(s.seed, 1u);
   EXPECT_EQ(s.mission.proximity_m, 0.7);
   EXPECT_EQ(s.mission.vt_proximity_m, 0.4);
-  EXPECT_EQ(s.tank.length_m, 0.60);
+  EXPECT_EQ(s.vehicle.name, "thesis-tank");
+  EXPECT_EQ(s.tank.length_m, 0.60);  // from the vehicle
   EXPECT_EQ(s.tank.drift_deg_per_10m, 10.0);
   EXPECT_EQ(s.lrf.baud, 115200u);
   EXPECT_EQ(s.lrf.range_sigma_m, 0.010);
@@ -102,9 +103,9 @@ TEST(ScenarioLoader, OutOfRangeValueNamesFileAndPath) {
 
 TEST(ScenarioLoader, UnknownKeysAreErrorsAtEveryDepth) {
   EXPECT_EQ(error_of(with(R"("colour": "red")")).substr(0, 43), "scenario t.json: /colour: unknown key (know");
-  const std::string nested = error_of(with(R"("tank": { "lenght_m": 0.6 })"));
-  EXPECT_EQ(nested.substr(0, 44), "scenario t.json: /tank/lenght_m: unknown key");
-  EXPECT_NE(nested.find("length_m"), std::string::npos) << nested;  // the known keys are listed
+  const std::string nested = error_of(with(R"("tank": { "slip_lefft": 0.1 })"));
+  EXPECT_EQ(nested.substr(0, 45), "scenario t.json: /tank/slip_lefft: unknown key");
+  EXPECT_NE(nested.find("slip_left"), std::string::npos) << nested;  // the known keys are listed
   EXPECT_EQ(error_of(with(R"("gps": { "errors": { "single": { "sigma": 1 } } })")).substr(0, 50),
             "scenario t.json: /gps/errors/single/sigma: unknown");
   EXPECT_EQ(error_of(R"({ "mission": { "waypoints": [ { "x_m": 1, "y_m": 2, "z_m": 0 } ] } })").substr(0, 48),
@@ -113,9 +114,9 @@ TEST(ScenarioLoader, UnknownKeysAreErrorsAtEveryDepth) {
 
 TEST(ScenarioLoader, RangeAndTypeErrorsSayWhatIsExpected) {
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {R"("tank": { "stall_duty": 1 })", "/tank/stall_duty: must be in [0, 1), got 1"},
-      {R"("tank": { "length_m": 0 })", "/tank/length_m: must be in (0, 5], got 0"},
-      {R"("tank": { "length_m": "long" })", "/tank/length_m: must be a number, got string \"long\""},
+      {R"("tank": { "slip_left": 1 })", "/tank/slip_left: must be in [0, 1), got 1"},
+      {R"("tank": { "drift_deg_per_10m": "left" })", "/tank/drift_deg_per_10m: must be a number, got string \"left\""},
+      {R"("vehicle": 3)", "/vehicle: must be a string, got 3"},
       {R"("seed": -3)", "/seed: must be >= 0, got -3"},
       {R"("seed": 1.5)", "/seed: must be a whole number from 0 to 18446744073709551615, got 1.5"},
       {R"("start": { "heading_deg": 360 })", "/start/heading_deg: must be in [0, 360), got 360"},

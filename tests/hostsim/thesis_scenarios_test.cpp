@@ -111,7 +111,7 @@ TEST(ScenarioThesis, ObstaclesLieAt054And013MetresFromTheLegs) {
 TEST(ScenarioThesis, PrefedScenarioGivesObstacleOneToThePtem) {
   const sc::Scenario s = load("thesis-prefed-1");
   EXPECT_EQ(s.ptem.source, sc::Ptem::Source::Prefed);
-  EXPECT_EQ(s.ptem.threshold, 0.01);
+  EXPECT_EQ(s.vehicle.master[static_cast<size_t>(ugv::nodes::master::VehicleParam::mapper_restricted_level)], 0.01);
   ASSERT_EQ(s.ptem.prefed.size(), 1u);
   EXPECT_EQ(s.ptem.prefed[0].x_m, 2.74);
   EXPECT_EQ(s.ptem.prefed[0].y_m, 5.94);

@@ -29,6 +29,7 @@ TEST(NodeLog, HeaderAndFramesReadBack) {
   h.clock.epoch_us = 1702512345123456;
   h.clock.time_scale = 2.5;
   h.clock.tick_us = 1000;
+  h.vehicle = "/some dir/100% tank.json";
   h.scenario = "/some dir/thesis-obstacle-1.json";
   const std::string path = temp("a.log");
   {
@@ -46,6 +47,7 @@ TEST(NodeLog, HeaderAndFramesReadBack) {
   EXPECT_EQ(back->clock.first_tick, h.clock.first_tick);
   EXPECT_EQ(back->clock.epoch_us, h.clock.epoch_us);
   EXPECT_EQ(back->clock.time_scale, 2.5);
+  EXPECT_EQ(back->vehicle, h.vehicle);
   EXPECT_EQ(back->scenario, h.scenario);
   // The frames read as any candump log (the header is a comment).
   const auto records = ugv::hostsim::bus::read_candump_file(path);
@@ -69,6 +71,8 @@ TEST(NodeLog, AFileWithoutHeaderHasNoneAndABadHeaderIsNamed) {
     EXPECT_NE(std::string(e.what()).find("epoch_us"), std::string::npos) << e.what();
   }
   write_text(bad, "# ugv node master on vcan0: first_tick=1 time_scale=1 tick_us=1000\n");
+  EXPECT_THROW(read_header(bad), std::runtime_error);
+  write_text(bad, "# ugv node master on vcan0: first_tick=1 epoch_us=0 time_scale=1 tick_us=1000 vehicle=a%2\n");
   EXPECT_THROW(read_header(bad), std::runtime_error);
   EXPECT_THROW(read_header(temp("missing.log")), std::runtime_error);
 }

@@ -12,6 +12,39 @@ namespace {
 constexpr const char* kPrefix = "# ugv node ";
 constexpr const char* kReadNote = "# read at tick ";
 
+// A path as one key=value item: blanks and '%' percent-encoded.
+std::string encoded(const std::string& path) {
+  std::string out;
+  for (const char c : path) {
+    if (c == ' ') {
+      out += "%20";
+    } else if (c == '%') {
+      out += "%25";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+bool decoded(const std::string& item, std::string& out) {
+  out.clear();
+  for (size_t i = 0; i < item.size(); ++i) {
+    if (item[i] != '%') {
+      out += item[i];
+    } else if (item.compare(i, 3, "%20") == 0) {
+      out += ' ';
+      i += 2;
+    } else if (item.compare(i, 3, "%25") == 0) {
+      out += '%';
+      i += 2;
+    } else {
+      return false;
+    }
+  }
+  return true;
+}
+
 std::ofstream& opened(std::ofstream& f, const std::string& path) {
   f.open(path, std::ios::out | std::ios::trunc);
   if (!f) throw std::runtime_error("cannot write log " + path + ": " + std::strerror(errno));
@@ -24,6 +57,7 @@ std::string format_header(const NodeLogHeader& h) {
   std::snprintf(clock, sizeof clock, "first_tick=%u epoch_us=%lld time_scale=%.17g tick_us=%u", h.clock.first_tick,
                 static_cast<long long>(h.clock.epoch_us), h.clock.time_scale, h.clock.tick_us);
   std::string line = std::string(kPrefix) + h.node + " on " + h.interface + ": " + clock;
+  if (!h.vehicle.empty()) line += " vehicle=" + encoded(h.vehicle);
   if (!h.scenario.empty()) line += " scenario=" + h.scenario;
   return line;
 }
@@ -65,6 +99,9 @@ std::optional<NodeLogHeader> read_header(const std::string& path) {
       h.clock.tick_us = static_cast<uint32_t>(std::strtoul(value.c_str(), &end, 10));
       have[3] = true;
       if (h.clock.tick_us == 0) throw bad("tick_us must be > 0");
+    } else if (key == "vehicle") {
+      if (value.empty() || !decoded(value, h.vehicle)) throw bad("bad value of vehicle");
+      continue;
     } else if (key == "scenario") {
       // The rest of the line: a path may hold blanks.
       std::string rest;

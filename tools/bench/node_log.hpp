@@ -9,7 +9,9 @@
 // The first line is a comment (candump's tools skip lines that do not start
 // with '('; hostsim's reader skips '#') that records the node's clock, so that
 // the log can be replayed tick for tick (`ugv replay`):
-//   # ugv node master on vcan0: first_tick=1 epoch_us=1702512345123456 time_scale=2 tick_us=1000 scenario=FILE
+//   # ugv node master on vcan0: first_tick=1 epoch_us=1702512345123456 time_scale=2 tick_us=1000 vehicle=FILE scenario=FILE
+// (the vehicle's path with blanks and '%' as %20 and %25; the scenario's is the
+// rest of the line)
 // (boards/host/node_clock.hpp: how a stamp maps to the node's clock.)
 //
 // A frame the node read later than the tick its stamp makes it due at (the
@@ -33,7 +35,8 @@ struct NodeLogHeader {
   std::string node;       // master, compass, gps_lrf, plant
   std::string interface;  // can0, vcan0 …
   boards::host::NodeClock clock;
-  std::string scenario;   // the master's scenario file; empty: its defaults
+  std::string vehicle;    // the master's vehicle file; empty: not recorded (older logs)
+  std::string scenario;   // the master's scenario file; empty: the default mission
 };
 
 std::string format_header(const NodeLogHeader& h);

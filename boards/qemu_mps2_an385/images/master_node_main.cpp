@@ -1,5 +1,6 @@
 // master_node.elf: the master node on the Cortex-M3, ticked by SysTick at 1 kHz,
-// with the thesis mission (Table 7.1) built in. Its CAN frames leave UART0 as
+// with the thesis mission (Table 7.1) and the vehicle of the build (UGV_VEHICLE,
+// default thesis-tank: nodes/master/default_vehicle.hpp) built in. Its CAN frames leave UART0 as
 // SLCAN lines, since the emulated board has no CAN controller; the board has no
 // quadrature counters or PWM timers either, so the encoder counts and the duties
 // are plain variables here (a board with the peripherals reads and writes them
@@ -7,6 +8,7 @@
 // semihosting console.
 #include "boards/qemu_mps2_an385/board.hpp"
 #include "boards/qemu_mps2_an385/slcan.hpp"
+#include "nodes/master/default_vehicle.hpp"
 #include "nodes/master/master_node.hpp"
 #include "runtime/text.hpp"
 
@@ -33,7 +35,8 @@ void write_pwm(void*, const ugv::pwm::PwmDuty& duty) { g_duty = duty; }
 
 // The Config (1.5 KiB) lives on the stack while the node starts only.
 __attribute__((noinline)) void start_node(uint32_t first) {
-  const master::Config config{};  // thesis mission, default parameters
+  master::Config config{};  // thesis mission
+  master::apply_default_vehicle(config);
   master::start(first, mps2::slcan_port(0, kSlcanBaud), master::Board{nullptr, &read_encoders, &write_pwm}, config);
 }
 }  // namespace

@@ -86,7 +86,7 @@ void report() {
 // The Config (1.5 KiB) lives on the stack while the host configures the node
 // and it starts, as in master_node.elf; the slots later have that stack.
 __attribute__((noinline)) uint32_t configure_and_start() {
-  master::Config config{};  // the defaults; the host sends what the scenario changes
+  master::Config config{};  // the host sends every vehicle parameter and the mission
   for (;;) {
     const pil::Decoder& d = board::receive();
     pil::Reader r = d.reader();
