@@ -104,7 +104,7 @@ TEST(ScenarioLoader, OutOfRangeValueNamesFileAndPath) {
 TEST(ScenarioLoader, UnknownKeysAreErrorsAtEveryDepth) {
   EXPECT_EQ(error_of(with(R"("colour": "red")")).substr(0, 43), "scenario t.json: /colour: unknown key (know");
   const std::string nested = error_of(with(R"("tank": { "slip_lefft": 0.1 })"));
-  EXPECT_EQ(nested.substr(0, 45), "scenario t.json: /tank/slip_lefft: unknown key");
+  EXPECT_EQ(nested.substr(0, 46), "scenario t.json: /tank/slip_lefft: unknown key");
   EXPECT_NE(nested.find("slip_left"), std::string::npos) << nested;  // the known keys are listed
   EXPECT_EQ(error_of(with(R"("gps": { "errors": { "single": { "sigma": 1 } } })")).substr(0, 50),
             "scenario t.json: /gps/errors/single/sigma: unknown");

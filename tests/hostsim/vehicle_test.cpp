@@ -78,7 +78,10 @@ void expect_same_config(const master::Config& got, const master::Config& want, c
   EXPECT_EQ(got.gps.origin_lon_deg, want.gps.origin_lon_deg) << what;
   EXPECT_EQ(got.gps.origin_qualities, want.gps.origin_qualities) << what;
   EXPECT_EQ(got.mission_count, want.mission_count) << what;
-  for (size_t i = 0; i < ugv::guidance::Waypoints::kCapacity; ++i) EXPECT_EQ(got.mission[i], want.mission[i]) << what;
+  // Beyond the count the waypoints are not set (Eigen leaves them as they were).
+  for (size_t i = 0; i < got.mission_count && i < want.mission_count; ++i) {
+    EXPECT_EQ(got.mission[i], want.mission[i]) << what;
+  }
   EXPECT_EQ(got.waypoints.proximity_m, want.waypoints.proximity_m) << what;
   EXPECT_EQ(got.follower.vt_proximity_m, want.follower.vt_proximity_m) << what;
   EXPECT_EQ(got.start_x_m, want.start_x_m) << what;
