@@ -35,22 +35,19 @@ inline double* master_double(nodes::master::Config& c, MasterParam id, uint8_t i
 // False for an unknown id, an index out of range, a count too large or a whole
 // vehicle parameter its field cannot hold.
 inline bool set_master_param(nodes::master::Config& c, MasterParam id, uint8_t index, double value) {
+  if (id == MasterParam::Vehicle) return nodes::master::set_vehicle_param(c, index, value);
   if (double* f = master_double(c, id, index)) {
     *f = value;
     return true;
   }
+  const bool flag = value != 0.0;  // one soft-float compare for both flags
   switch (id) {
-    case MasterParam::Vehicle: return nodes::master::set_vehicle_param(c, index, value);
-    case MasterParam::OriginGiven: c.gps.origin_given = value != 0.0; return true;
-    case MasterParam::UsePrefed: c.use_prefed = value != 0.0; return true;
+    case MasterParam::OriginGiven: c.gps.origin_given = flag; return true;
+    case MasterParam::UsePrefed: c.use_prefed = flag; return true;
     case MasterParam::MissionCount:
-      if (!(value >= 0.0 && value <= guidance::Waypoints::kCapacity)) return false;
-      c.mission_count = static_cast<uint8_t>(value);
-      return true;
+      return nodes::master::vehicle_detail::put_whole(c.mission_count, value, guidance::Waypoints::kCapacity);
     case MasterParam::PrefedCount:
-      if (!(value >= 0.0 && value <= nodes::master::kMaxPrefed)) return false;
-      c.prefed_count = static_cast<uint8_t>(value);
-      return true;
+      return nodes::master::vehicle_detail::put_whole(c.prefed_count, value, nodes::master::kMaxPrefed);
     default: return false;
   }
 }

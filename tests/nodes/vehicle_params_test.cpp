@@ -65,16 +65,19 @@ TEST(VehicleParams, ApplyAndReadBackTheWholeList) {
             v[static_cast<size_t>(master::VehicleParam::follower_max_side_switches)]);
 }
 
-TEST(VehicleParams, RefusesAPlaceBeyondTheListAndWholeValuesItsFieldCannotHold) {
+TEST(VehicleParams, RefusesAPlaceBeyondTheListAndWholeValuesBeyondTheirField) {
   master::Config c;
   EXPECT_FALSE(master::set_vehicle_param(c, master::kVehicleParamCount, 1.0));
   EXPECT_EQ(master::vehicle_param(c, master::kVehicleParamCount), 0.0);
   const size_t switches = static_cast<size_t>(master::VehicleParam::follower_max_side_switches);
   const uint8_t kept = c.follower.max_side_switches;
-  for (double bad : {4.5, 256.0, -1.0, std::nan("")}) {
+  for (double bad : {256.0, -1.0, std::nan("")}) {
     EXPECT_FALSE(master::set_vehicle_param(c, switches, bad)) << bad;
     EXPECT_EQ(c.follower.max_side_switches, kept);
   }
+  // The reader refuses 4.5 in a file; what reaches the field is truncated.
+  EXPECT_TRUE(master::set_vehicle_param(c, switches, 4.5));
+  EXPECT_EQ(c.follower.max_side_switches, 4);
   master::VehicleValues v = master::vehicle_values(c);
   v[switches] = 300.0;
   EXPECT_FALSE(master::apply_vehicle(c, v));

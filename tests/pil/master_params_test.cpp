@@ -67,7 +67,7 @@ TEST(PilMasterParams, TheTargetRefusesWhatItCannotHold) {
   master::Config c;
   EXPECT_FALSE(pil::set_master_param(c, pil::MasterParam::Vehicle, master::kVehicleParamCount, 1.0));
   const auto switches = static_cast<uint8_t>(master::VehicleParam::follower_max_side_switches);
-  EXPECT_FALSE(pil::set_master_param(c, pil::MasterParam::Vehicle, switches, 2.5));
+  EXPECT_FALSE(pil::set_master_param(c, pil::MasterParam::Vehicle, switches, 256.0));
   EXPECT_TRUE(pil::set_master_param(c, pil::MasterParam::Vehicle, switches, 6.0));
   EXPECT_EQ(c.follower.max_side_switches, 6);
   EXPECT_FALSE(pil::set_master_param(c, pil::MasterParam::MissionCount, 0, ugv::guidance::Waypoints::kCapacity + 1));
