@@ -47,7 +47,9 @@ constexpr const char* kUsage =
     "\n"
     "Needs qemu-system-arm (Debian package qemu-system-arm) and the cortex-m3 build\n"
     "(cmake --preset cortex-m3 && cmake --build build/cortex-m3).\n"
-    "Exit status: 0 the mission succeeded, 1 it did not or a node failed, 2 bad arguments.\n";
+    "Exit status: 0 the mission succeeded by the truth (the world's vehicle inside every\n"
+    "waypoint's circle, in order, no collision), 1 it did not or a node failed, 2 bad\n"
+    "arguments.\n";
 
 std::filesystem::path scenarios_dir() {
   if (const char* env = std::getenv("UGV_SCENARIOS")) return env;

@@ -59,8 +59,9 @@ constexpr const char* kUsage =
     "  --no-wait         start the world at once, without waiting for the nodes\n"
     "  --quiet           no status lines\n"
     "\n"
-    "Exit status: 0 the mission succeeded, 1 it did not (or was stopped), 2 bad\n"
-    "arguments, scenario, CAN interface or pseudo-terminals.\n";
+    "Exit status: 0 the mission succeeded by the truth (the world's vehicle inside every\n"
+    "waypoint's circle, in order, no collision), 1 it did not, 2 bad arguments, scenario,\n"
+    "CAN interface or pseudo-terminals.\n";
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }

@@ -33,9 +33,12 @@ constexpr const char* kUsage =
     "500 kbit/s with arbitration and real frame lengths, the tank and its sensors emitting\n"
     "NMEA and SCIP byte streams. Then prints a short summary and writes into DIR\n"
     "(default out/<scenario>/):\n"
-    "  summary.json      success, waypoints reached with times, collision, min clearance,\n"
-    "                    path length, mission time, mapped obstacles and their errors,\n"
-    "                    bus load, slot times per node, simulation speed\n"
+    "  summary.json      success by the truth (the true vehicle inside every waypoint's\n"
+    "                    circle, in order, no collision) and by the master's belief, the\n"
+    "                    waypoints the master reached with times, per waypoint the true\n"
+    "                    time and miss distance, collision, min clearance, path length,\n"
+    "                    mission time, mapped obstacles and their errors, bus load, slot\n"
+    "                    times per node, simulation speed\n"
     "  can.log           every frame on the bus (candump format: `(sec.usec) can0 ID#DATA`)\n"
     "  compass.ticklog, gps_lrf.ticklog, master.ticklog   binary tick logs (ugv log decode FILE)\n"
     "  trajectory.svg    obstacles, restricted areas of the final map, laser hits, vehicle\n"
@@ -57,16 +60,17 @@ constexpr const char* kUsage =
     "Campaign: N random fields (3-8 cylinders of radius 0.1-0.3 m near the legs of a random\n"
     "3-5 waypoint mission, always with a passage of vehicle width + 0.2 m; run i uses seed\n"
     "S + i, default N 100, S 1, J 1 worker process). Prints and writes campaign.json (default\n"
-    "DIR out/campaign-random/): success rate, collisions, mean ratio of the path to the\n"
-    "straight legs, and the seeds of the failed runs and of the closest passes; re-run one\n"
-    "alone, with all its files, as `ugv sim random:SEED`.\n"
+    "DIR out/campaign-random/): success rate (by the truth, and as the master believed it),\n"
+    "collisions, mean ratio of the path to the straight legs, and the seeds of the failed\n"
+    "runs and of the closest passes; re-run one alone, with all its files, as\n"
+    "`ugv sim random:SEED`.\n"
     "\n"
     "The same scenario and seed give the same run, frame for frame (apart from the measured\n"
     "slot times, which telemetry and the tick logs carry too). Scenario names are\n"
     "looked up in ./scenarios, then in the source tree's scenarios/ (UGV_SCENARIOS\n"
     "overrides both).\n"
-    "Exit status: 0 the mission succeeded (every waypoint, no collision), 1 it did not,\n"
-    "2 bad arguments or scenario.\n";
+    "Exit status: 0 the mission succeeded by the truth (the true vehicle inside every\n"
+    "waypoint's circle, in order, no collision), 1 it did not, 2 bad arguments or scenario.\n";
 
 using ugv::tools::scenarios_dir;
 
@@ -114,6 +118,8 @@ int run_campaign(const std::string& out_dir_arg, int runs, std::optional<uint64_
   j["first_seed"] = o.seed;
   j["successes"] = r.successes;
   j["success_rate"] = runs == 0 ? 0.0 : static_cast<double>(r.successes) / runs;
+  j["believed_successes"] = r.believed_successes;
+  j["believed_success_rate"] = runs == 0 ? 0.0 : static_cast<double>(r.believed_successes) / runs;
   j["collisions"] = r.collisions;
   j["collisions_in_successful_runs"] = r.collisions_in_successful;
   j["mean_path_ratio"] = r.mean_path_ratio;
@@ -122,8 +128,10 @@ int run_campaign(const std::string& out_dir_arg, int runs, std::optional<uint64_
   j["wall_s"] = wall;
   nlohmann::json list = nlohmann::json::array();
   for (const sim::CampaignRun& c : r.runs) {
-    list.push_back({{"seed", c.seed}, {"success", c.success}, {"outcome", c.outcome}, {"collision", c.collision},
-                    {"waypoints_reached", c.waypoints_reached}, {"waypoint_count", c.waypoint_count},
+    list.push_back({{"seed", c.seed}, {"success", c.success}, {"believed_success", c.believed_success},
+                    {"outcome", c.outcome}, {"collision", c.collision},
+                    {"waypoints_reached", c.waypoints_reached}, {"true_waypoints_reached", c.true_waypoints_reached},
+                    {"worst_miss_m", c.worst_miss_m}, {"waypoint_count", c.waypoint_count},
                     {"obstacles", c.obstacles}, {"path_ratio", c.path_ratio},
                     {"min_clearance_m", std::isfinite(c.min_clearance_m) ? nlohmann::json(c.min_clearance_m)
                                                                           : nlohmann::json(nullptr)},
@@ -142,10 +150,10 @@ int run_campaign(const std::string& out_dir_arg, int runs, std::optional<uint64_
   if (json) {
     std::cout << j.dump(2) << '\n';
   } else {
-    std::printf("campaign random, %d runs from seed %llu: %d succeeded (%.1f %%), %d collisions "
-                "(%d in successful runs), mean path / straight legs %.3f; %.0f s\n",
+    std::printf("campaign random, %d runs from seed %llu: %d succeeded by the truth (%.1f %%; the master "
+                "believed %d), %d collisions (%d in successful runs), mean path / straight legs %.3f; %.0f s\n",
                 runs, static_cast<unsigned long long>(o.seed), r.successes, 100.0 * r.successes / runs,
-                r.collisions, r.collisions_in_successful, r.mean_path_ratio, wall);
+                r.believed_successes, r.collisions, r.collisions_in_successful, r.mean_path_ratio, wall);
     std::printf("  failed seeds:");
     for (size_t i = 0; i < r.failed_seeds.size() && i < 20; ++i) std::printf(" %llu", static_cast<unsigned long long>(r.failed_seeds[i]));
     if (r.failed_seeds.size() > 20) std::printf(" … (%zu, all in campaign.json)", r.failed_seeds.size());

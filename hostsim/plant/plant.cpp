@@ -105,9 +105,10 @@ void sleep_ms(int ms) {
 // the vehicle (relative_error_*: needs the master's pose at every sample).
 // Pose errors and obstacle errors come from the master's telemetry: its pose
 // once a second against the truth at that instant, its tracks as last reported.
-// A waypoint is reached when the master reports it (the index it runs to moves
-// on, or the stop flag after the last); its time is the instant of the true
-// vehicle's closest approach before that report.
+// The master's belief: a waypoint is reached when the master reports it (the
+// index it runs to moves on, or the stop flag after the last); its time is the
+// instant of the true vehicle's closest approach before that report. Success is
+// the truth's (sim::WaypointJudge, on every 1 ms step of the world).
 sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptions& o) {
   scenario::Scenario s = scenario_in;
   if (o.time_limit_s) s.time_limit_s = *o.time_limit_s;
@@ -187,6 +188,8 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
   int pose_err_n = 0;
   const size_t n_wp = s.mission.waypoints.size();
   std::vector<double> wp_closest_m(n_wp, 1e9), wp_closest_t_s(n_wp, 0.0);
+  result.proximity_m = s.mission.proximity_m;
+  sim::WaypointJudge judge(s.mission.waypoints, s.mission.proximity_m);
   size_t next_wp = 0;
   double prev_x = s.start.x_m, prev_y = s.start.y_m;
 
@@ -369,6 +372,7 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
         wp_closest_t_s[next_wp] = now_s;
       }
     }
+    judge.observe(now_s, p.x_m, p.y_m, master.stop ? static_cast<int>(n_wp) : master.waypoint_index);
     const world::VehicleState vs = w.world.state_at(w.world.time_ns());
     if (k % sample_every == 0) {
       sim::Sample sm{};
@@ -413,8 +417,12 @@ sim::SimResult run_plant(const scenario::Scenario& scenario_in, const PlantOptio
 
   const bool all_reached = static_cast<int>(result.waypoints_reached.size()) == result.waypoint_count;
   if (outcome.empty()) outcome = "time limit";
+  if (outcome == "mission complete" && !judge.all_reached()) outcome = "waypoint missed";
   result.outcome = outcome;
-  result.success = outcome == "mission complete" && all_reached && !result.collision;
+  result.true_waypoints = judge.waypoints();
+  result.believed_success = all_reached && !result.collision &&
+                            (outcome == "mission complete" || outcome == "waypoint missed");
+  result.success = judge.all_reached() && !result.collision;
   result.mission_time_s = static_cast<double>(k) * 1e-3;
   result.wall_s = wall;
   result.sim_speed = wall > 0 ? result.mission_time_s / wall : 0.0;

@@ -4,10 +4,10 @@ if(TARGET ugv_master_node AND TARGET ugv_gps_lrf_node AND TARGET ugv_compass_nod
   find_package(nlohmann_json 3 REQUIRED)
   find_package(Threads REQUIRED)
   ugv_component(ugv_hostsim_sim
-    SOURCES simulation.cpp host_node_set.cpp master_config.cpp outputs.cpp campaign.cpp can_log_file.cpp
+    SOURCES simulation.cpp truth.cpp host_node_set.cpp master_config.cpp outputs.cpp campaign.cpp can_log_file.cpp
     DEPENDS ugv_hostsim_scenario ugv_hostsim_bus ugv_hostsim_report ugv_master_node ugv_gps_lrf_node
             ugv_compass_node ugv_board_host ugv_board_sim nlohmann_json::nlohmann_json Threads::Threads
-    TESTS tests/hostsim/simulation_test.cpp tests/hostsim/can_log_file_test.cpp tests/hostsim/sim_cli_test.cpp tests/hostsim/campaign_test.cpp
+    TESTS tests/hostsim/simulation_test.cpp tests/hostsim/truth_test.cpp tests/hostsim/can_log_file_test.cpp tests/hostsim/sim_cli_test.cpp tests/hostsim/campaign_test.cpp
     BENCHMARKS tests/bench/master_slots_bench.cpp tests/bench/sim_speed_bench.cpp
     COMMANDS tools/sim_command.cpp)
 endif()

@@ -37,9 +37,14 @@ CampaignRun run_one(const scenario::Scenario& base, uint64_t seed) {
   CampaignRun c;
   c.seed = seed;
   c.success = r.success;
+  c.believed_success = r.believed_success;
   c.collision = r.collision;
   c.outcome = r.outcome;
   c.waypoints_reached = static_cast<int>(r.waypoints_reached.size());
+  for (const TrueWaypoint& w : r.true_waypoints) {
+    c.true_waypoints_reached += w.t_s ? 1 : 0;
+    c.worst_miss_m = std::max(c.worst_miss_m, w.miss_m.value_or(0.0));
+  }
   c.waypoint_count = r.waypoint_count;
   c.obstacles = static_cast<int>(s.obstacles.cylinders.size());
   c.path_ratio = r.path_length_m / legs_length(s);
@@ -50,29 +55,39 @@ CampaignRun run_one(const scenario::Scenario& base, uint64_t seed) {
 }
 
 // One run as a line between processes.
+const char* outcome_word(const CampaignRun& c) {
+  if (c.outcome == "mission complete") return "complete";
+  if (c.outcome == "waypoint missed") return "missed";
+  return c.collision ? "collision" : "time_limit";
+}
+
 std::string encode(const CampaignRun& c) {
-  char line[256];
-  std::snprintf(line, sizeof line, "%llu %d %d %d %d %d %.17g %.17g %.17g %.17g %s\n",
-                static_cast<unsigned long long>(c.seed), c.success ? 1 : 0, c.collision ? 1 : 0, c.waypoints_reached,
-                c.waypoint_count, c.obstacles, c.path_ratio, c.min_clearance_m, c.mission_time_s, c.sim_speed,
-                c.outcome == "mission complete" ? "complete" : (c.collision ? "collision" : "time_limit"));
+  char line[320];
+  std::snprintf(line, sizeof line, "%llu %d %d %d %d %d %d %d %.17g %.17g %.17g %.17g %.17g %s\n",
+                static_cast<unsigned long long>(c.seed), c.success ? 1 : 0, c.believed_success ? 1 : 0,
+                c.collision ? 1 : 0, c.waypoints_reached, c.true_waypoints_reached, c.waypoint_count, c.obstacles,
+                c.path_ratio, c.min_clearance_m, c.mission_time_s, c.sim_speed, c.worst_miss_m, outcome_word(c));
   return line;
 }
 
 bool decode(const char* line, CampaignRun& c) {
   unsigned long long seed = 0;
-  int ok = 0, col = 0;
+  int ok = 0, believed = 0, col = 0;
   char outcome[32] = {};
-  if (std::sscanf(line, "%llu %d %d %d %d %d %lf %lf %lf %lf %31s", &seed, &ok, &col, &c.waypoints_reached,
-                  &c.waypoint_count, &c.obstacles, &c.path_ratio, &c.min_clearance_m, &c.mission_time_s,
-                  &c.sim_speed, outcome) != 11) {
+  if (std::sscanf(line, "%llu %d %d %d %d %d %d %d %lf %lf %lf %lf %lf %31s", &seed, &ok, &believed, &col,
+                  &c.waypoints_reached, &c.true_waypoints_reached, &c.waypoint_count, &c.obstacles, &c.path_ratio,
+                  &c.min_clearance_m, &c.mission_time_s, &c.sim_speed, &c.worst_miss_m, outcome) != 14) {
     return false;
   }
   c.seed = seed;
   c.success = ok != 0;
+  c.believed_success = believed != 0;
   c.collision = col != 0;
   const std::string o = outcome;
-  c.outcome = o == "complete" ? "mission complete" : (o == "collision" ? "collision" : "time limit");
+  c.outcome = o == "complete"    ? "mission complete"
+              : o == "missed"    ? "waypoint missed"
+              : o == "collision" ? "collision"
+                                 : "time limit";
   return true;
 }
 
@@ -175,7 +190,7 @@ CampaignResult run_campaign(const scenario::Scenario& base, const CampaignOption
       for (int w = 0; w < jobs; ++w) {
         int& i = next[static_cast<size_t>(w)];
         if (i >= total) continue;
-        char line[256];
+        char line[320];
         if (std::fgets(line, sizeof line, workers[static_cast<size_t>(w)].in) == nullptr ||
             !decode(line, runs[static_cast<size_t>(i)])) {
           failed = true;
@@ -206,6 +221,7 @@ CampaignResult run_campaign(const scenario::Scenario& base, const CampaignOption
     } else {
       r.failed_seeds.push_back(c.seed);
     }
+    if (c.believed_success) ++r.believed_successes;
     if (c.collision) ++r.collisions;
     if (c.collision && c.success) ++r.collisions_in_successful;
   }

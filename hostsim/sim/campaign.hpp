@@ -24,10 +24,13 @@ scenario::Scenario random_scenario(const scenario::Scenario& base, uint64_t seed
 
 struct CampaignRun {
   uint64_t seed = 0;
-  bool success = false;
+  bool success = false;           // by the truth (SimResult::success)
+  bool believed_success = false;  // by the master's belief
   bool collision = false;
   std::string outcome;
-  int waypoints_reached = 0;
+  int waypoints_reached = 0;       // as the master reported them
+  int true_waypoints_reached = 0;  // by the truth
+  double worst_miss_m = 0;         // the farthest the true vehicle stayed outside a circle
   int waypoint_count = 0;
   int obstacles = 0;
   double path_ratio = 0;  // path length / the straight legs' length
@@ -45,7 +48,8 @@ struct CampaignOptions {
 
 struct CampaignResult {
   std::vector<CampaignRun> runs;  // in seed order
-  int successes = 0;
+  int successes = 0;              // by the truth
+  int believed_successes = 0;     // by the master's belief
   int collisions = 0;
   int collisions_in_successful = 0;  // always 0: a collision fails the run
   double mean_path_ratio = 0;        // over the successful runs

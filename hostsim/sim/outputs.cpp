@@ -1,5 +1,6 @@
 #include "hostsim/sim/outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -81,6 +82,24 @@ nlohmann::json summary_json(const SimResult& r) {
   }
   j["waypoints_reached"] = wps;
   j["waypoint_count"] = r.waypoint_count;
+  // The truth beside the master's belief above (hostsim/sim/truth.hpp).
+  j["believed_success"] = r.believed_success;
+  j["proximity_m"] = r.proximity_m;
+  json truth = json::array();
+  int truly_reached = 0;
+  double worst_miss = 0.0;
+  for (const TrueWaypoint& w : r.true_waypoints) {
+    truly_reached += w.t_s ? 1 : 0;
+    worst_miss = std::max(worst_miss, w.miss_m.value_or(0.0));
+    truth.push_back({{"index", w.index},
+                     {"x_m", w.x_m},
+                     {"y_m", w.y_m},
+                     {"t_s", w.t_s ? json(round_to(*w.t_s, 1e-3)) : json(nullptr)},
+                     {"miss_m", w.miss_m ? json(round_to(*w.miss_m, 1e-4)) : json(nullptr)}});
+  }
+  j["true_waypoints"] = truth;
+  j["true_waypoints_reached"] = truly_reached;
+  j["worst_miss_m"] = round_to(worst_miss, 1e-4);
   j["collision"] = r.collision;
   if (r.collision_t_s) j["collision_t_s"] = *r.collision_t_s;
   // null without obstacles: nothing to come near.
@@ -143,6 +162,27 @@ std::string human_summary(const SimResult& r) {
   for (const WaypointReached& w : r.waypoints_reached) {
     std::snprintf(line, sizeof line, " %d@%.1fs", w.index + 1, w.t_s);
     o << line;
+  }
+  o << '\n';
+  int truly_reached = 0;
+  for (const TrueWaypoint& w : r.true_waypoints) truly_reached += w.t_s ? 1 : 0;
+  std::snprintf(line, sizeof line, "  truly reached (the true vehicle within %.2f m) %d/%d:", r.proximity_m,
+                truly_reached, r.waypoint_count);
+  o << line;
+  for (const TrueWaypoint& w : r.true_waypoints) {
+    if (w.t_s) {
+      std::snprintf(line, sizeof line, " %d@%.1fs", w.index + 1, *w.t_s);
+    } else if (!w.miss_m) {
+      std::snprintf(line, sizeof line, " %d not attempted", w.index + 1);
+    } else if (*w.miss_m == 0.0) {
+      std::snprintf(line, sizeof line, " %d out of order", w.index + 1);
+    } else {
+      std::snprintf(line, sizeof line, " %d missed by %.3f m", w.index + 1, *w.miss_m);
+    }
+    o << line;
+  }
+  if (r.believed_success != r.success) {
+    o << (r.believed_success ? "; the master believed every waypoint reached" : "; the master did not believe so");
   }
   o << '\n';
   if (std::isfinite(r.min_clearance_m)) {

@@ -147,6 +147,8 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
   result.scenario = s.name;
   result.seed = s.seed;
   result.waypoint_count = static_cast<int>(s.mission.waypoints.size());
+  result.proximity_m = s.mission.proximity_m;
+  WaypointJudge judge(s.mission.waypoints, s.mission.proximity_m);
 
   // Slot times: host measurements (they vary from run to run; nothing else
   // does), or the lockstep clock, which makes every output reproducible.
@@ -301,6 +303,7 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
       result.waypoints_reached.push_back({last_index, wp.x_m, wp.y_m, (k + 1) * 1e-3});
       ++last_index;
     }
+    judge.observe((k + 1) * 1e-3, p.x_m, p.y_m, finished ? result.waypoint_count : mtick.waypoint_index);
     if (sample_now) {
       const MasterProbe probe = nodes.probe();
       Sample sm{};
@@ -369,9 +372,13 @@ SimResult run(const scenario::Scenario& scenario_in, const SimOptions& options, 
     result.pose_error_mean_m = sum_e / result.samples.size();
     result.heading_error_mean_deg = sum_h / result.samples.size();
   }
-  const bool all_reached = static_cast<int>(result.waypoints_reached.size()) == result.waypoint_count;
-  result.success = all_reached && !result.collision;
-  result.outcome = result.collision ? "collision" : (all_reached ? "mission complete" : "time limit");
+  const bool all_believed = static_cast<int>(result.waypoints_reached.size()) == result.waypoint_count;
+  result.true_waypoints = judge.waypoints();
+  result.believed_success = all_believed && !result.collision;
+  result.success = judge.all_reached() && !result.collision;
+  result.outcome = result.collision ? "collision"
+                   : all_believed   ? (judge.all_reached() ? "mission complete" : "waypoint missed")
+                                    : "time limit";
 
   const NodeFinal fin = nodes.finish();
   // Obstacles: the nearest confirmed track to each true cylinder.

@@ -27,6 +27,7 @@
 
 #include "hostsim/scenario/scenario.hpp"
 #include "hostsim/sim/master_config.hpp"
+#include "hostsim/sim/truth.hpp"
 #include "machines/can/can_frame.hpp"
 #include "nodes/master/master_node.hpp"
 
@@ -105,9 +106,17 @@ struct CanLogLine {
 struct SimResult {
   std::string scenario;
   uint64_t seed = 0;
+  // By the truth (hostsim/sim/truth.hpp): the world's vehicle inside every
+  // waypoint's circle, in order, without a collision.
   bool success = false;
-  std::string outcome;  // "mission complete", "collision", "time limit", ...
-  std::vector<WaypointReached> waypoints_reached;
+  // By the master's belief: it reached every waypoint (waypoints_reached), without a collision.
+  bool believed_success = false;
+  // "mission complete", "waypoint missed" (the master believed the mission
+  // complete, the truth says otherwise), "collision", "time limit", ...
+  std::string outcome;
+  std::vector<WaypointReached> waypoints_reached;  // as the master reported them
+  std::vector<TrueWaypoint> true_waypoints;        // every waypoint, by the truth
+  double proximity_m = 0;
   int waypoint_count = 0;
   bool collision = false;
   std::optional<double> collision_t_s;

@@ -65,6 +65,10 @@ TEST(Campaign, WorkerProcessesGiveTheSameRunsAsOne) {
     EXPECT_EQ(two.runs[i].seed, one.runs[i].seed);
     EXPECT_EQ(two.runs[i].success, one.runs[i].success);
     EXPECT_EQ(two.runs[i].waypoints_reached, one.runs[i].waypoints_reached);
+    EXPECT_EQ(two.runs[i].believed_success, one.runs[i].believed_success);
+    EXPECT_EQ(two.runs[i].true_waypoints_reached, one.runs[i].true_waypoints_reached);
+    EXPECT_DOUBLE_EQ(two.runs[i].worst_miss_m, one.runs[i].worst_miss_m);
+    EXPECT_EQ(two.runs[i].outcome, one.runs[i].outcome);
     EXPECT_DOUBLE_EQ(two.runs[i].path_ratio, one.runs[i].path_ratio);
   }
   EXPECT_EQ(one.collisions, 0);
@@ -97,5 +101,32 @@ TEST(Campaign, FieldsWhereTheFollowerCircledAreCompleted) {
         EXPECT_EQ(value, 0u) << s.name;
       }
     }
+  }
+}
+
+TEST(Campaign, CountsTheTruthsSuccessesBesideTheMastersBelief) {
+  // Every field with a GPS off by a few metres all run long: the master finds
+  // its way to every waypoint it believes in, the true vehicle misses them.
+  scenario::Scenario b = base();
+  for (sensors::GpsErrorModel* m : {&b.gps.single, &b.gps.differential, &b.gps.rtk_float, &b.gps.fixed_static,
+                                    &b.gps.fixed_moving}) {
+    *m = {4.0, 1e6};
+  }
+  sim::CampaignOptions o;
+  o.runs = 2;
+  o.seed = 100;
+  o.jobs = 2;  // the runs come back through the workers' pipes
+  const sim::CampaignResult r = sim::run_campaign(b, o);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.successes, 0);
+  EXPECT_EQ(r.believed_successes, 2);
+  EXPECT_EQ(r.failed_seeds.size(), 2u);
+  for (const sim::CampaignRun& c : r.runs) {
+    EXPECT_FALSE(c.success) << c.seed;
+    EXPECT_TRUE(c.believed_success) << c.seed;
+    EXPECT_EQ(c.outcome, "waypoint missed") << c.seed;
+    EXPECT_EQ(c.waypoints_reached, c.waypoint_count) << c.seed;
+    EXPECT_LT(c.true_waypoints_reached, c.waypoint_count) << c.seed;
+    EXPECT_GT(c.worst_miss_m, 1.0) << c.seed;
   }
 }

@@ -6,6 +6,8 @@
 #include <iterator>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/support/run_ugv.hpp"
 
 using ugv::testing::run_ugv;
@@ -58,4 +60,45 @@ TEST(SimCli, ReproducibleRunsWriteIdenticalFiles) {
     EXPECT_TRUE(a == b) << file << " differs between two runs";
   }
   std::filesystem::remove_all(base);
+}
+
+TEST(SimCli, SuccessAndTheExitStatusAreTheTruths) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ugv_sim_truth_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto summary = [](const std::filesystem::path& d) {
+    std::ifstream f(d / "summary.json");
+    return nlohmann::json::parse(f);
+  };
+  {
+    const auto r = run_ugv("sim thesis-prefed-1 --quiet --reproducible --out " + (dir / "good").string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("truly reached (the true vehicle within 0.70 m) 5/5"), std::string::npos) << r.output;
+    const nlohmann::json j = summary(dir / "good");
+    EXPECT_TRUE(j["success"].get<bool>());
+    EXPECT_TRUE(j["believed_success"].get<bool>());
+    EXPECT_EQ(j["true_waypoints_reached"].get<int>(), 5);
+    EXPECT_EQ(j["worst_miss_m"].get<double>(), 0.0);
+  }
+  // The same mission with a GPS off by a few metres all along (a schema-legal
+  // scenario): the master reaches every waypoint it believes in, the vehicle none.
+  std::ifstream in(std::filesystem::path(UGV_SOURCE_DIR) / "scenarios" / "thesis-waypoints.json");
+  nlohmann::json sc = nlohmann::json::parse(in);
+  nlohmann::json steady = {{"sigma_m", 4.0}, {"tau_s", 1e6}};
+  sc["gps"]["errors"] = {{"single", steady},           {"differential", steady},     {"rtk_float", steady},
+                         {"rtk_fixed_static", steady}, {"rtk_fixed_moving", steady}};
+  const auto file = dir / "gps-bias.json";
+  std::ofstream(file) << sc.dump(2);
+  const auto r = run_ugv("sim " + file.string() + " --quiet --reproducible --out " + (dir / "bias").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("FAILED — waypoint missed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 missed by "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the master believed every waypoint reached"), std::string::npos) << r.output;
+  const nlohmann::json j = summary(dir / "bias");
+  EXPECT_FALSE(j["success"].get<bool>());
+  EXPECT_TRUE(j["believed_success"].get<bool>());
+  EXPECT_EQ(j["waypoints_reached"].size(), 5u);
+  EXPECT_TRUE(j["true_waypoints"][0]["t_s"].is_null());
+  EXPECT_GT(j["true_waypoints"][0]["miss_m"].get<double>(), 1.0);
+  EXPECT_GT(j["worst_miss_m"].get<double>(), 1.0);
+  std::filesystem::remove_all(dir);
 }
