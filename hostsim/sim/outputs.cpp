@@ -29,6 +29,9 @@ double deg360(double rad) {
 
 double round_to(double v, double step) { return std::round(v / step) * step; }
 
+// A miss distance rounded, but never to 0 (which means reached).
+double round_miss(double v) { return v > 0.0 ? std::max(1e-4, round_to(v, 1e-4)) : 0.0; }
+
 // FNV-1a, 64 bit: a digest for equality, not for security.
 struct Fnv {
   uint64_t h = 1469598103934665603ull;
@@ -95,11 +98,11 @@ nlohmann::json summary_json(const SimResult& r) {
                      {"x_m", w.x_m},
                      {"y_m", w.y_m},
                      {"t_s", w.t_s ? json(round_to(*w.t_s, 1e-3)) : json(nullptr)},
-                     {"miss_m", w.miss_m ? json(round_to(*w.miss_m, 1e-4)) : json(nullptr)}});
+                     {"miss_m", w.miss_m ? json(round_miss(*w.miss_m)) : json(nullptr)}});
   }
   j["true_waypoints"] = truth;
   j["true_waypoints_reached"] = truly_reached;
-  j["worst_miss_m"] = round_to(worst_miss, 1e-4);
+  j["worst_miss_m"] = round_miss(worst_miss);
   j["collision"] = r.collision;
   if (r.collision_t_s) j["collision_t_s"] = *r.collision_t_s;
   // null without obstacles: nothing to come near.
@@ -177,7 +180,7 @@ std::string human_summary(const SimResult& r) {
     } else if (*w.miss_m == 0.0) {
       std::snprintf(line, sizeof line, " %d out of order", w.index + 1);
     } else {
-      std::snprintf(line, sizeof line, " %d missed by %.3f m", w.index + 1, *w.miss_m);
+      std::snprintf(line, sizeof line, " %d missed by %.3f m", w.index + 1, std::max(0.001, *w.miss_m));
     }
     o << line;
   }
