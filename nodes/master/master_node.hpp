@@ -68,8 +68,6 @@ inline constexpr uint16_t kCanQueue = 48;
 // for the pose).
 inline constexpr uint16_t kPoseHistory = 100;
 
-};
-
 // Prepares the node to run from logical tick `first_tick`. May be called again:
 // every machine, ring and counter starts afresh.
 void start(uint32_t first_tick, can::CanPort port, const Board& board, const Config& config = Config{});
