@@ -22,7 +22,7 @@ void Waypoints::on_release() {
       !fresh(r.tick, p.stamp_tick, ticks_from_s(params_.pose_max_age_s, params_.base_tick_s))) {
     return;
   }
-  reached_ = (p.position_m() - list_[index_]).norm() <= params_.proximity_m;
+  reached_ = (p.position_m() - list_[index_]).norm() <= params_.proximity_m - params_.arrival_margin_m;
 }
 
 void Waypoints::begin_mission() {

@@ -29,6 +29,9 @@ namespace ugv::guidance {
 
 struct WaypointsParams {
   double proximity_m = 0.7;      // thesis §7.4: waypoint proximity circle
+  // A waypoint counts as reached when the pose is this far inside its circle:
+  // the pose is an estimate, and the vehicle itself must be inside.
+  double arrival_margin_m = 0.0;
   double pose_max_age_s = 0.25;  // older poses reach nothing
   double base_tick_s = kDefaultBaseTickS;
 };

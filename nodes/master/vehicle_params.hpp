@@ -87,6 +87,7 @@ struct VehicleParamInfo {
   X(follower,       escape_speed_mps,    "m/s",   Real,  OpenClosed,    0.0, 10.0, follower.escape_speed_mps)        \
   X(follower,       stall_time_s,        "s",     Real,  OpenClosed,    0.0, 3600.0, follower.stall_time_s)          \
   X(follower,       max_side_switches,   "",      Whole, Closed,        0.0, 255.0, follower.max_side_switches)      \
+  X(waypoints,      arrival_margin_m,    "m",     Real,  Closed,        0.0, 5.0, waypoints.arrival_margin_m)        \
   X(virtual_target, speed_mps,           "m/s",   Real,  OpenClosed,    0.0, 10.0, virtual_target.speed_mps)         \
   X(virtual_target, leash_m,             "m",     Real,  OpenClosed,    0.0, 100.0, virtual_target.leash_m)
 // clang-format on

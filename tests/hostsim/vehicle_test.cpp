@@ -59,6 +59,9 @@ master::Config validated_master() {
   c.mapper.transform.mount_x_fwd_m = lrf_mount;
   c.mapper.vehicle_half_width_m = std::hypot(0.5 * length, 0.5 * width);
   c.mapper.restricted_level = threshold;
+  // The estimate must be inside the circle by the navigation error (5–15 cm)
+  // for the true vehicle to be inside it.
+  c.waypoints.arrival_margin_m = 0.15;
   return c;
 }
 
