@@ -323,11 +323,25 @@ constexpr bool names_match() {
   return k == kSignalCount<X>;
 }
 
+// Whether message m has layout X: the same signals, by name and place. (Not by
+// the address of the table: GCC cannot compare the addresses of two distinct
+// arrays as a constant under the address sanitizer.)
+template <class X>
+constexpr bool has_layout(const Message& m) {
+  if (m.signal_count != kSignalCount<X>) return false;
+  for (size_t i = 0; i < kSignalCount<X>; ++i) {
+    const Signal& a = m.signals[i];
+    const Signal& b = X::kSignals[i];
+    if (!detail::same(a.name, b.name) || a.start_bit != b.start_bit || a.length != b.length) return false;
+  }
+  return true;
+}
+
 // The messages whose layout X is, and their common length.
 template <class X>
 constexpr size_t id_count() {
   size_t n = 0;
-  for (const Message& m : kMessages) n += m.signals == X::kSignals ? 1 : 0;
+  for (const Message& m : kMessages) n += has_layout<X>(m) ? 1 : 0;
   return n;
 }
 template <class X>
@@ -338,7 +352,7 @@ struct Ids {
   constexpr Ids() {
     size_t n = 0;
     for (const Message& m : kMessages) {
-      if (m.signals != X::kSignals) continue;
+      if (!has_layout<X>(m)) continue;
       if (n != 0 && m.dlc != dlc) same_dlc = false;
       dlc = m.dlc;
       id[n++] = m.id;
@@ -585,7 +599,7 @@ struct LayoutList {
   static constexpr void for_each(F&& f) {
     (f.template operator()<X>(), ...);
   }
-  static constexpr bool covers(const Message& m) { return ((m.signals == X::kSignals) || ...); }
+  static constexpr bool covers(const Message& m) { return (codec::has_layout<X>(m) || ...); }
 };
 using Layouts = LayoutList<Heartbeat, PlantPwm, PlantEncoders, CompassHeading, GpsPosition, GpsTime, GpsStatus,
                            GpsVelocity, ScanBegin, ScanData, ScanEnd, NodeStatus, TelemetryPose, TelemetryMotion,

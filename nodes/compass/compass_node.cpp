@@ -116,6 +116,7 @@ void run_tick(uint32_t tick, uint32_t now_tick) { node->scheduler.run_tick(tick,
 rt::Ring<uint8_t, kUartRing>& uart_rx() { return node->uart_rx; }
 
 rt::SchedulerCore& scheduler() { return node->scheduler; }
+uint8_t slot_count() { return static_cast<uint8_t>(sizeof kSlots / sizeof kSlots[0]); }
 
 Counters counters() {
   const Compass& n = *node;

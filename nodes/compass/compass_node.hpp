@@ -37,6 +37,9 @@ void run_tick(uint32_t tick, uint32_t now_tick);
 rt::Ring<uint8_t, kUartRing>& uart_rx();
 
 rt::SchedulerCore& scheduler();
+// How many slots the node's table has (known before start(): a PIL image tells
+// its host at boot).
+uint8_t slot_count();
 
 struct Counters {
   uint32_t headings_sent = 0;    // compass_heading frames queued

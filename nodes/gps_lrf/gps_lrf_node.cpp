@@ -256,6 +256,7 @@ rt::Ring<uint8_t, kGpsRing>& gps_rx() { return node->gps_rx; }
 rt::Ring<uint8_t, kLrfRing>& lrf_rx() { return node->lrf_rx; }
 rt::Ring<uint8_t, kLrfTxRing>& lrf_tx() { return node->lrf_tx; }
 rt::SchedulerCore& scheduler() { return node->scheduler; }
+uint8_t slot_count() { return static_cast<uint8_t>(sizeof kSlots / sizeof kSlots[0]); }
 const scip::ScipDriver& lrf_driver() { return node->driver; }
 
 Counters counters() {

@@ -60,6 +60,9 @@ rt::Ring<uint8_t, kLrfRing>& lrf_rx();
 rt::Ring<uint8_t, kLrfTxRing>& lrf_tx();
 
 rt::SchedulerCore& scheduler();
+// How many slots the node's table has (known before start(): a PIL image tells
+// its host at boot).
+uint8_t slot_count();
 
 struct Counters {
   uint32_t fixes_sent = 0;       // GGA turned into frames

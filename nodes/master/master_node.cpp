@@ -227,6 +227,7 @@ void run_tick(uint32_t tick, uint32_t now_tick) {
 
 rt::Ring<can::CanFrame, kCanRxRing>& can_rx() { return node->rx_ring; }
 rt::SchedulerCore& scheduler() { return node->scheduler; }
+uint8_t slot_count() { return static_cast<uint8_t>(sizeof kSlots / sizeof kSlots[0]); }
 const dr::DeadReckoning& dead_reckoning() { return node->dead_reck; }
 const dr::GpsAiding& gps_aiding() { return node->aiding; }
 const GpsInput& gps_input() { return node->gps_in; }

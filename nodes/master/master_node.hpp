@@ -80,6 +80,9 @@ void run_tick(uint32_t tick, uint32_t now_tick);
 rt::Ring<can::CanFrame, kCanRxRing>& can_rx();
 
 rt::SchedulerCore& scheduler();
+// How many slots the node's table has (known before start(): a PIL image tells
+// its host at boot).
+uint8_t slot_count();
 
 // Read-only views for tools, tests and the simulation's report.
 const dead_reckoning::DeadReckoning& dead_reckoning();

@@ -17,7 +17,7 @@ compass::Config g_config;
 }  // namespace
 
 int main() {
-  board::init(board::Node::Compass, compass::scheduler().slot_count());
+  board::init(board::Node::Compass, compass::slot_count());
   for (;;) {
     const pil::Decoder& d = board::receive();
     pil::Reader r = d.reader();

@@ -34,7 +34,7 @@ void send_lrf_line() {
 }  // namespace
 
 int main() {
-  board::init(board::Node::GpsLrf, node::scheduler().slot_count());
+  board::init(board::Node::GpsLrf, node::slot_count());
   for (;;) {
     const pil::Decoder& d = board::receive();
     pil::Reader r = d.reader();

@@ -115,7 +115,7 @@ __attribute__((noinline)) uint32_t configure_and_start() {
 }  // namespace
 
 int main() {
-  board::init(board::Node::Master, master::scheduler().slot_count());
+  board::init(board::Node::Master, master::slot_count());
   configure_and_start();
   uint32_t mapped_seen = 0;
   for (;;) {
