@@ -35,7 +35,7 @@ class PoseRecorder final : public rt::PolledMachine<PoseRecorder, RecorderState>
         history_(&history),
         stall_releases_(stall_releases) {}
 
-  // Dead reckoning's pose: each new valid one goes into the history (on the
+  // Dead reckoning's pose: each valid one not seen before goes into the history (on the
   // master's clock in microseconds, tick · kTickUs).
   rt::In<msg::Pose> pose;
   static constexpr auto kInputs = rt::inputs(&PoseRecorder::pose);

@@ -20,10 +20,10 @@
 #include <cstdint>
 #include <limits>
 #include <new>
-#include <numbers>
 #include <type_traits>
 #include <utility>
 
+#include "msg/units.hpp"
 #include "nodes/master/master_config.hpp"
 
 namespace ugv::nodes::master {
@@ -61,7 +61,7 @@ struct VehicleParamInfo {
   X(dead_reckoning, right_counts_per_m,  "1/m",   Real,  NonzeroClosed, -1e7, 1e7,                                   \
     dead_reckoning.right_counts_per_m)                                                                               \
   X(dead_reckoning, track_width_m,       "m",     Real,  OpenClosed,    0.0, 10.0, dead_reckoning.track_width_m)     \
-  X(dead_reckoning, compass_offset_rad,  "rad",   Real,  Closed,        -std::numbers::pi, std::numbers::pi,         \
+  X(dead_reckoning, compass_offset_rad,  "rad",   Real,  Closed,        -::ugv::msg::kPi, ::ugv::msg::kPi,           \
     dead_reckoning.compass_offset_rad)                                                                               \
   X(dead_reckoning, max_track_speed_mps, "m/s",   Real,  OpenClosed,    0.0, 100.0,                                  \
     dead_reckoning.max_track_speed_mps)                                                                              \
