@@ -159,4 +159,12 @@ Reader element(const json& array, size_t i, const Reader& parent, const char* ke
   return Reader(array.at(i), parent.path() + "/" + key + "/" + std::to_string(i), parent.label());
 }
 
+json parse_document(std::string_view text, const std::string& prefix) {
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw ScenarioError(prefix + ": not valid JSON: " + e.what());
+  }
+}
+
 }  // namespace ugv::hostsim::scenario::json_reader

@@ -80,4 +80,7 @@ class Reader {
 
 Reader element(const json& array, size_t i, const Reader& parent, const char* key);
 
+// The document in `text`; a ScenarioError "<prefix>: not valid JSON: ..." if it is not one.
+json parse_document(std::string_view text, const std::string& prefix);
+
 }  // namespace ugv::hostsim::scenario::json_reader

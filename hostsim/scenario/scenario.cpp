@@ -248,12 +248,7 @@ void use_vehicle(Scenario& s, Vehicle v) {
 Scenario parse_scenario(std::string_view json_text, const std::string& label,
                         const std::filesystem::path& vehicle_dir) {
   const std::string prefix = "scenario " + label;
-  json root;
-  try {
-    root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    throw ScenarioError(prefix + ": not valid JSON: " + e.what());
-  }
+  const json root = parse_document(json_text, prefix);
   Reader r(root, "", prefix);
   Scenario s;
   s.description = r.text("description", "");

@@ -75,12 +75,7 @@ master::VehicleValues read_master(Reader r) {
 
 Vehicle parse_vehicle(std::string_view json_text, const std::string& label) {
   const std::string prefix = "vehicle " + label;
-  json root;
-  try {
-    root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    throw ScenarioError(prefix + ": not valid JSON: " + e.what());
-  }
+  const json root = parse_document(json_text, prefix);
   Reader r(root, "", prefix);
   Vehicle v;
   v.description = r.text("description", "");
